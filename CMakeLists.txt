@@ -1,0 +1,98 @@
+cmake_minimum_required(VERSION 3.10)
+project(pdt)
+
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+add_compile_options(-Wall -Wextra)
+option(PDT_WERROR "Treat compiler warnings as errors (the test command turns this on)" OFF)
+if(PDT_WERROR)
+  add_compile_options(-Werror)
+endif()
+
+set(PDT_CATKIN_DEPS
+  roscpp nodelet pluginlib cv_bridge image_transport message_filters sensor_msgs nav_msgs
+  geometry_msgs std_msgs visualization_msgs tf2 tf2_ros tf2_geometry_msgs rosbag)
+find_package(catkin REQUIRED COMPONENTS ${PDT_CATKIN_DEPS} message_generation)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc objdetect)
+find_package(Eigen3 REQUIRED)
+include_directories(SYSTEM ${OpenCV_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIR})
+
+add_message_files(FILES
+  Blob.msg
+  BlobArray.msg
+  DetectedPerson.msg
+  DetectedPersonArray.msg
+  TrackedPerson.msg
+  TrackedPersonArray.msg
+  MBOTpersonGTData.msg
+  PersonGroundTruth.msg
+  PersonGroundTruthArray.msg
+)
+generate_messages(DEPENDENCIES std_msgs geometry_msgs)
+
+catkin_package(
+  INCLUDE_DIRS include
+  LIBRARIES pdt_core pdt_nodelets
+  CATKIN_DEPENDS ${PDT_CATKIN_DEPS} message_runtime
+  DEPENDS OpenCV EIGEN3
+)
+
+# ROS-free core: OpenCV, Eigen and std only. It gets no catkin include path, so a ROS
+# header in src/core or include/pdt/core cannot compile, and it links no catkin library.
+file(GLOB PDT_CORE_SOURCES CONFIGURE_DEPENDS src/core/*.cpp)
+add_library(pdt_core ${PDT_CORE_SOURCES})
+target_include_directories(pdt_core PUBLIC include)
+target_link_libraries(pdt_core ${OpenCV_LIBS})
+
+# Thin ROS glue: one nodelet per file in src/nodelets, registered in nodelet_plugins.xml.
+file(GLOB PDT_NODELET_SOURCES CONFIGURE_DEPENDS src/nodelets/*.cpp)
+add_library(pdt_nodelets ${PDT_NODELET_SOURCES})
+target_include_directories(pdt_nodelets SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(pdt_nodelets pdt_core ${catkin_LIBRARIES})
+add_dependencies(pdt_nodelets ${PROJECT_NAME}_generate_messages_cpp ${catkin_EXPORTED_TARGETS})
+
+# Benchmarks: one executable per src/bench/*.cpp, on the core library; they measure and
+# print (speed targets live here, never in unit tests).
+file(GLOB PDT_BENCH_SOURCES CONFIGURE_DEPENDS src/bench/*.cpp)
+set(PDT_BENCH_TARGETS)
+foreach(bench_source ${PDT_BENCH_SOURCES})
+  get_filename_component(bench_name ${bench_source} NAME_WE)
+  add_executable(pdt_${bench_name} ${bench_source})
+  target_link_libraries(pdt_${bench_name} pdt_core)
+  list(APPEND PDT_BENCH_TARGETS pdt_${bench_name})
+endforeach()
+
+install(TARGETS pdt_core pdt_nodelets ${PDT_BENCH_TARGETS}
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(DIRECTORY include/pdt/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
+install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(DIRECTORY launch config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(DIRECTORY scripts/pdt_synth DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/scripts)
+#TMP catkin_install_python(PROGRAMS scripts/pdt_generate scripts/pdt_contact_sheet
+#TMP  DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+
+if(CATKIN_ENABLE_TESTING)
+  find_package(rostest REQUIRED)
+  # PCL only to read the real Kinect PCD frames in tests (binary_compressed, LZF).
+  find_package(PCL REQUIRED COMPONENTS common io)
+  # Tier 1: one gtest binary per test/gtest/test_*.cpp, on the core library, no master.
+  file(GLOB PDT_GTESTS CONFIGURE_DEPENDS test/gtest/test_*.cpp)
+  foreach(test_source ${PDT_GTESTS})
+    get_filename_component(test_name ${test_source} NAME_WE)
+    catkin_add_gtest(pdt_${test_name} ${test_source})
+    target_include_directories(pdt_${test_name} SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+    target_link_libraries(pdt_${test_name} pdt_core ${PCL_LIBRARIES} gtest_main)
+    target_compile_definitions(pdt_${test_name} PRIVATE
+      PDT_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
+  endforeach()
+  # Tier 3: rostests that start a nodelet manager from a launch file and play a bag.
+  file(GLOB PDT_ROSTESTS CONFIGURE_DEPENDS test/rostest/*.test)
+  foreach(rostest_file ${PDT_ROSTESTS})
+    add_rostest(${rostest_file})
+  endforeach()
+endif()

@@ -1,0 +1,19 @@
+# One person detection in one frame.
+
+uint8 DETECTOR_HOG = 0        # HOG + linear SVM on a segmented blob
+uint8 DETECTOR_HAAR = 1       # Haar upper-body cascade (fallback when HOG finds nobody)
+uint8 DETECTOR_DEPTH = 2      # depth blob only (no image classifier confirmed it)
+
+uint32 detection_id           # index of the detection within its frame (0-based), no unit
+float32 confidence            # classifier score, no unit; higher is more certain (HOG: SVM margin, Haar: neighbour count)
+uint8 detector                # which layer fired: one of DETECTOR_* above
+# Position of the person's ground point (on the floor below the body centre) with its
+# covariance (row-major 3x3, m^2), in the frame of the array's header (base_link).
+# An unset dimension has a variance > 9999.
+geometry_msgs/Point position
+float64[9] position_covariance
+geometry_msgs/Point position_camera  # body centroid in the camera optical frame, metres
+uint32 bbox_x                 # left column of the pixel bounding box, pixels
+uint32 bbox_y                 # top row, pixels
+uint32 bbox_width             # width, pixels
+uint32 bbox_height            # height, pixels

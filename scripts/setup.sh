@@ -1,0 +1,91 @@
+#!/usr/bin/env bash
+# Installs everything pdt needs on Debian 12 (as root) and builds the catkin workspace.
+# Idempotent: apt runs only when a package is missing, pip only when requirements changed,
+# catkin_make only rebuilds what changed. Sourced by demo.sh and test.sh.
+#   env: PDT_WERROR=1 builds with -Werror (the test command sets it).
+set -euo pipefail
+
+PDT_ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+PDT_VENV=$PDT_ROOT/.venv
+PDT_WS=$PDT_ROOT/.ws
+export PDT_ROOT PDT_VENV PDT_WS
+
+log() { printf '[pdt setup] %s\n' "$*"; }
+
+install_apt_packages() {
+  mapfile -t wanted < <(grep -v '^\s*#' "$PDT_ROOT/requirements/apt.txt" | grep -v '^\s*$')
+  local missing=()
+  for pkg in "${wanted[@]}"; do
+    dpkg-query -W -f='${Status}' "$pkg" 2>/dev/null | grep -q "install ok installed" \
+      || missing+=("$pkg")
+  done
+  if [ ${#missing[@]} -eq 0 ]; then
+    log "apt: all ${#wanted[@]} packages present"
+    return
+  fi
+  if [ "$(id -u)" -ne 0 ]; then
+    echo "[pdt setup] missing Debian packages: ${missing[*]}; run as root to install" >&2
+    exit 1
+  fi
+  log "apt: installing ${#missing[@]} packages (first run: ~700 packages, a few minutes)"
+  export DEBIAN_FRONTEND=noninteractive
+  apt-get update -qq
+  apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+}
+
+install_python_packages() {
+  # The venv sees Debian's rospy/rosbag/cv2/numpy; the numpy pin keeps pip from
+  # replacing the numpy that Debian's cv2 was built against (docs: ros-on-debian.md).
+  [ -x "$PDT_VENV/bin/python" ] || /usr/bin/python3 -m venv --system-site-packages "$PDT_VENV"
+  local stamp=$PDT_VENV/.pdt-requirements
+  local want
+  want=$(cat "$PDT_ROOT/requirements/requirements.txt" "$PDT_ROOT/requirements/constraints.txt" \
+    | sha256sum | cut -d' ' -f1)
+  if [ -f "$stamp" ] && [ "$(cat "$stamp")" = "$want" ]; then
+    log "pip: requirements unchanged"
+    return
+  fi
+  log "pip: installing requirements into $PDT_VENV"
+  "$PDT_VENV/bin/pip" install -q --disable-pip-version-check \
+    -c "$PDT_ROOT/requirements/constraints.txt" -r "$PDT_ROOT/requirements/requirements.txt"
+  echo "$want" >"$stamp"
+}
+
+build_workspace() {
+  mkdir -p "$PDT_WS/src"
+  [ -L "$PDT_WS/src/pdt" ] || ln -sfn "$PDT_ROOT" "$PDT_WS/src/pdt"
+  local werror=OFF
+  [ "${PDT_WERROR:-0}" = 1 ] && werror=ON
+  log "catkin_make (Release, -Wall -Wextra, -Werror=$werror)"
+  # /usr/bin first: catkin must run Debian's python, not a pyenv one (ros-on-debian.md).
+  (cd "$PDT_WS" && PATH=/usr/bin:$PATH catkin_make -j2 \
+    -DPYTHON_EXECUTABLE=/usr/bin/python3 -DPython3_EXECUTABLE=/usr/bin/python3 \
+    -DCMAKE_BUILD_TYPE=Release -DPDT_WERROR=$werror "$@" >"$PDT_WS/build.log" 2>&1) || {
+    tail -n 60 "$PDT_WS/build.log"
+    echo "[pdt setup] build failed; full log: $PDT_WS/build.log" >&2
+    exit 1
+  }
+}
+
+# Puts the built workspace and the venv on this shell's paths.
+activate() {
+  set +u
+  # shellcheck disable=SC1091
+  source "$PDT_WS/devel/setup.bash"
+  set -u
+  export PATH=$PDT_VENV/bin:$PATH
+  export ROS_HOME=${ROS_HOME:-$PDT_ROOT/out/ros_home}
+  export NUMBA_CACHE_DIR=${NUMBA_CACHE_DIR:-$PDT_ROOT/out/numba_cache}
+  mkdir -p "$ROS_HOME" "$NUMBA_CACHE_DIR"
+}
+
+pdt_setup() {
+  install_apt_packages
+  install_python_packages
+  build_workspace "$@"
+  activate
+}
+
+if [ "${BASH_SOURCE[0]}" = "$0" ]; then
+  pdt_setup "$@"
+fi

@@ -1,0 +1,33 @@
+#!/usr/bin/env bash
+# The README's test command: installs what is missing, builds warning-free, then runs every
+# test tier. Exits non-zero if any linter or test runner failed.
+set -uo pipefail
+source "$(dirname "${BASH_SOURCE[0]}")/setup.sh"
+PDT_WERROR=1 pdt_setup || exit 1
+cd "$PDT_ROOT" || exit 1
+
+failed=()
+run() {
+  local name=$1
+  shift
+  echo "=== $name: $*"
+  if "$@"; then echo "=== $name: OK"; else echo "=== $name: FAILED"; failed+=("$name"); fi
+}
+
+run ruff ruff check scripts test
+run catkin_lint catkin_lint --strict -W1 "$PDT_WS/src/pdt"
+# gtests (core, no master) and rostests (nodelet manager + bag): built, then run by ctest,
+# whose exit status reflects failures (catkin_make run_tests does not).
+run build-tests bash -c "cd '$PDT_WS' && catkin_make -j2 tests >>'$PDT_WS/build.log' 2>&1"
+run ctest bash -c "cd '$PDT_WS/build' && ctest --output-on-failure 2>&1 | tail -n 40; \
+  exit \${PIPESTATUS[0]}"
+run catkin_test_results catkin_test_results "$PDT_WS/build/test_results"
+run pytest python -m pytest -q test/pytest
+
+echo
+if [ ${#failed[@]} -eq 0 ]; then
+  echo "pdt tests: all runners passed"
+  exit 0
+fi
+echo "pdt tests: FAILED: ${failed[*]}"
+exit 1

@@ -1,0 +1,80 @@
+// pdt/DepthMetric: the pipeline's depth entry point. Accepts 16UC1 / MONO16 (mm) or
+// 32FC1 (m) depth and republishes it as 32FC1 metres with every invalid or out-of-range
+// pixel set to NaN, so later stages never see 0, inf or readings outside the sensor range.
+#include <cv_bridge/cv_bridge.h>
+#include <nodelet/nodelet.h>
+#include <pluginlib/class_list_macros.hpp>
+#include <ros/ros.h>
+#include <sensor_msgs/Image.h>
+#include <sensor_msgs/image_encodings.h>
+
+#include <exception>
+
+#include "pdt/core/depth_image.h"
+
+namespace pdt {
+
+class DepthMetricNodelet : public nodelet::Nodelet {
+ private:
+  void onInit() override {
+    ros::NodeHandle& nh = getNodeHandle();
+    ros::NodeHandle& pnh = getPrivateNodeHandle();
+    pnh.param("min_depth", range_.min_depth, range_.min_depth);
+    pnh.param("max_depth", range_.max_depth, range_.max_depth);
+    if (!(range_.min_depth > 0.0f && range_.max_depth > range_.min_depth)) {
+      NODELET_ERROR("invalid depth range [%f, %f]; using [0.5, 8.0] m", range_.min_depth,
+                    range_.max_depth);
+      range_ = DepthRange{};
+    }
+    pub_ = nh.advertise<sensor_msgs::Image>("depth_metric", 5);
+    // Always subscribed: downstream trackers must not see gaps caused by lazy subscription.
+    sub_ = nh.subscribe("depth", 5, &DepthMetricNodelet::onDepth, this);
+  }
+
+  void onDepth(const sensor_msgs::ImageConstPtr& msg) {
+    try {
+      convertAndPublish(msg);
+    } catch (const std::exception& e) {
+      NODELET_ERROR_THROTTLE(5.0, "depth frame on %s skipped: %s", sub_.getTopic().c_str(),
+                             e.what());
+    }
+  }
+
+  void convertAndPublish(const sensor_msgs::ImageConstPtr& msg) {
+    const auto encoding = depthEncodingFromString(msg->encoding);
+    if (!encoding) {
+      NODELET_ERROR_THROTTLE(5.0,
+                             "depth topic %s has encoding '%s'; expected 16UC1, mono16 or "
+                             "32FC1. Frame skipped.",
+                             sub_.getTopic().c_str(), msg->encoding.c_str());
+      return;
+    }
+    // toCvShare checks step * height against the data size and throws on a corrupt image.
+    cv_bridge::CvImageConstPtr raw = cv_bridge::toCvShare(msg);
+    // Convert straight into the outgoing message's buffer: one pass, no extra copy, and the
+    // message goes out as a shared pointer that the manager hands on without copying.
+    auto out = boost::make_shared<sensor_msgs::Image>();
+    out->header = msg->header;
+    out->encoding = sensor_msgs::image_encodings::TYPE_32FC1;
+    out->height = msg->height;
+    out->width = msg->width;
+    out->is_bigendian = 0;
+    out->step = msg->width * sizeof(float);
+    out->data.resize(static_cast<size_t>(out->step) * out->height);
+    cv::Mat metric(out->height, out->width, CV_32FC1, out->data.data(), out->step);
+    const DepthStats stats = toMetricDepth(raw->image, *encoding, range_, metric);
+    if (stats.valid_pixels == 0) {
+      NODELET_WARN_THROTTLE(10.0, "depth frame on %s has no valid pixel in [%.2f, %.2f] m",
+                            sub_.getTopic().c_str(), range_.min_depth, range_.max_depth);
+    }
+    pub_.publish(out);
+  }
+
+  DepthRange range_;
+  ros::Subscriber sub_;
+  ros::Publisher pub_;
+};
+
+}  // namespace pdt
+
+PLUGINLIB_EXPORT_CLASS(pdt::DepthMetricNodelet, nodelet::Nodelet)
