@@ -14,15 +14,15 @@ endif()
 
 set(PDT_CATKIN_DEPS
   roscpp nodelet pluginlib cv_bridge image_transport message_filters sensor_msgs nav_msgs
-  geometry_msgs std_msgs visualization_msgs tf2 tf2_ros tf2_geometry_msgs rosbag)
+  geometry_msgs std_msgs visualization_msgs tf2 tf2_eigen tf2_ros tf2_geometry_msgs rosbag)
 find_package(catkin REQUIRED COMPONENTS ${PDT_CATKIN_DEPS} message_generation)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc objdetect)
 find_package(Eigen3 REQUIRED)
 include_directories(SYSTEM ${OpenCV_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIR})
 
 add_message_files(FILES
-  Blob.msg
-  BlobArray.msg
+  DepthBlob.msg
+  DepthBlobArray.msg
   DetectedPerson.msg
   DetectedPersonArray.msg
   TrackedPerson.msg

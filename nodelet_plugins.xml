@@ -2,4 +2,13 @@
   <class name="pdt/DepthMetric" type="pdt::DepthMetricNodelet" base_class_type="nodelet::Nodelet">
     <description>Depth entry point: 16UC1/mono16 (mm) or 32FC1 (m) in, 32FC1 metres out, invalid pixels NaN.</description>
   </class>
+  <class name="pdt/Segmentation" type="pdt::SegmentationNodelet" base_class_type="nodelet::Nodelet">
+    <description>Depth segmentation (paper or robust mode): metric depth in, candidate 3D blobs and the working-resolution label image out.</description>
+  </class>
+  <class name="pdt/BlobFilter" type="pdt::BlobFilterNodelet" base_class_type="nodelet::Nodelet">
+    <description>3D blob filter on human statistics with side-by-side splitting: accepted and rejected (with reason) blobs out.</description>
+  </class>
+  <class name="pdt/Tracker" type="pdt::TrackerNodelet" base_class_type="nodelet::Nodelet">
+    <description>Multi-person Kalman tracker: detections (base_link) + odometry in, tracks in base_link and odom, markers, PoseArray and mbot_person_estimated_data out.</description>
+  </class>
 </library>

@@ -26,6 +26,7 @@
   <depend>std_msgs</depend>
   <depend>visualization_msgs</depend>
   <depend>tf2</depend>
+  <depend>tf2_eigen</depend>
   <depend>tf2_ros</depend>
   <depend>tf2_geometry_msgs</depend>
   <depend>rosbag</depend>

@@ -1,19 +1,53 @@
-<!-- The pdt pipeline in one nodelet manager. Topic defaults are the ISR bags' names; remap
-     with the args below for another robot. -->
+<!-- The pdt pipeline as zero-copy nodelets in one manager:
+       DepthMetric -> Segmentation -> BlobFilter -> Detector -> Tracker
+     Topic defaults are the ISR bags' names; remap with the args below for another robot.
+     Outputs live under /pdt (see README); the tracker's ISR-layout estimate goes to
+     /mbot_person_estimated_data where the dataset's own evaluator looks for it. -->
 <launch>
   <arg name="manager" default="pdt_manager"/>
-  <arg name="depth_topic" default="/mbot06/camera/depth_registered/image_raw"/>
-  <arg name="output_ns" default="pdt"/>
   <arg name="start_manager" default="true"/>
+  <arg name="rgb_topic" default="/mbot06/camera/rgb/image_raw"/>
+  <arg name="depth_topic" default="/mbot06/camera/depth_registered/image_raw"/>
+  <arg name="camera_info_topic" default="/mbot06/camera/depth_registered/camera_info"/>
+  <arg name="odom_topic" default="/mbot06/odom"/>
+  <arg name="estimate_topic" default="/mbot_person_estimated_data"/>
+  <!-- paper | robust (config/segmentation.yaml documents both) -->
+  <arg name="segmentation_mode" default="robust"/>
+  <arg name="detector" default="true"/>
+  <arg name="tracker" default="true"/>
 
   <node if="$(arg start_manager)" pkg="nodelet" type="nodelet" name="$(arg manager)"
         args="manager" output="screen"/>
 
-  <group ns="$(arg output_ns)">
+  <group ns="pdt">
     <node pkg="nodelet" type="nodelet" name="depth_metric"
           args="load pdt/DepthMetric /$(arg manager)" output="screen">
       <rosparam command="load" file="$(find pdt)/config/depth_metric.yaml"/>
       <remap from="depth" to="$(arg depth_topic)"/>
+    </node>
+
+    <node pkg="nodelet" type="nodelet" name="segmentation"
+          args="load pdt/Segmentation /$(arg manager)" output="screen">
+      <rosparam command="load" file="$(find pdt)/config/camera.yaml"/>
+      <rosparam command="load" file="$(find pdt)/config/segmentation.yaml"/>
+      <param name="mode" value="$(arg segmentation_mode)"/>
+      <remap from="depth" to="depth_metric"/>
+      <remap from="camera_info" to="$(arg camera_info_topic)"/>
+    </node>
+
+    <node pkg="nodelet" type="nodelet" name="blob_filter"
+          args="load pdt/BlobFilter /$(arg manager)" output="screen">
+      <rosparam command="load" file="$(find pdt)/config/camera.yaml"/>
+      <rosparam command="load" file="$(find pdt)/config/blob_filter.yaml"/>
+      <remap from="depth" to="depth_metric"/>
+      <remap from="camera_info" to="$(arg camera_info_topic)"/>
+    </node>
+
+    <node if="$(arg tracker)" pkg="nodelet" type="nodelet" name="tracker"
+          args="load pdt/Tracker /$(arg manager)" output="screen">
+      <rosparam command="load" file="$(find pdt)/config/tracker.yaml"/>
+      <remap from="odom" to="$(arg odom_topic)"/>
+      <remap from="mbot_person_estimated_data" to="$(arg estimate_topic)"/>
     </node>
   </group>
 </launch>

@@ -81,7 +81,8 @@ def summary_rosbag(path: str | Path) -> dict:
     with rosbag.Bag(str(path)) as bag:
         info = bag.get_type_and_topic_info()
         topics = {t: (v.msg_type, v.message_count) for t, v in info.topics.items()}
-        headers = {c.topic: c.header for c in bag._get_connections()}
+        headers = {c.topic: {k: v.decode() if isinstance(v, bytes) else v
+                             for k, v in c.header.items()} for c in bag._get_connections()}
         compression = bag.get_compression_info().compression
     return dict(topics=topics, headers=headers, compression=compression)
 

@@ -8,6 +8,7 @@ increments look like a real base's), and then sampled at any stamp by interpolat
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -64,17 +65,26 @@ class Track:
 
 POSTURES = ("stand", "walk", "sit")
 TURN_RATE = 3.5  # rad/s, people
+YIELD_DIST = 0.8  # m, a walker waits while someone stands this close ahead
+MAX_YIELD = 4.0  # s, then walks on (scenarios must not rely on longer waits)
 ACCEL = 1.2  # m/s^2, people
 
 
+def _clamp(v, lo, hi):
+    """Scalar clip (np.clip on Python floats costs microseconds, and it runs per step)."""
+    return min(max(v, lo), hi)
+
+
 def _wrap(a):
-    return (a + np.pi) % (2 * np.pi) - np.pi
+    return (a + math.pi) % (2 * math.pi) - math.pi
 
 
 class _Person:
     """Integrator state of one person while its script is simulated."""
 
-    def __init__(self, script: PersonScript, height: float):
+    def __init__(self, script: PersonScript, height: float, others: list):
+        self.others = others  # earlier people's tracks: this one yields to them
+        self.yielded = 0
         self.x, self.y = map(float, script.start)
         self.h = float(script.heading)
         self.v = 0.0
@@ -85,15 +95,31 @@ class _Person:
 
     def turn_to(self, target, rate=TURN_RATE):
         err = _wrap(target - self.h)
-        self.h = _wrap(self.h + np.clip(err, -rate * SIM_DT, rate * SIM_DT))
+        self.h = _wrap(self.h + _clamp(err, -rate * SIM_DT, rate * SIM_DT))
         return err
 
+    def _blocked(self) -> bool:
+        """Someone (already simulated) stands within YIELD_DIST ahead: wait, like people do."""
+        k = len(self.rows)
+        for o in self.others:
+            j = min(k, len(o.x) - 1)
+            dx, dy = o.x[j] - self.x, o.y[j] - self.y
+            d = np.hypot(dx, dy)
+            if d < YIELD_DIST and dx * np.cos(self.h) + dy * np.sin(self.h) > 0.3 * d:
+                return True
+        return False
+
     def step(self, v_des, posture=None):
-        dv = np.clip(v_des - self.v, -ACCEL * SIM_DT, ACCEL * SIM_DT)
+        if v_des > 0 and self.yielded < MAX_YIELD / SIM_DT and self._blocked():
+            v_des = 0.0
+            self.yielded += 1
+        elif v_des > 0:
+            self.yielded = 0
+        dv = _clamp(v_des - self.v, -ACCEL * SIM_DT, ACCEL * SIM_DT)
         self.v = max(0.0, self.v + dv)
-        self.x += self.v * np.cos(self.h) * SIM_DT
-        self.y += self.v * np.sin(self.h) * SIM_DT
-        self.phase = (self.phase + 2 * np.pi * self.v / self.stride * SIM_DT) % (2 * np.pi)
+        self.x += self.v * math.cos(self.h) * SIM_DT
+        self.y += self.v * math.sin(self.h) * SIM_DT
+        self.phase = (self.phase + 2 * math.pi * self.v / self.stride * SIM_DT) % (2 * math.pi)
         self.posture = posture if posture is not None else (1 if self.v > 0.05 else 0)
         self.rows.append((self.x, self.y, self.h, self.v, self.phase, self.posture))
 
@@ -128,9 +154,10 @@ class _Person:
 
 
 def simulate_person(script: PersonScript, height: float, duration: float,
-                    rng: np.random.Generator) -> Track:
-    """Run a script; after its last action the person stands still until `duration`."""
-    p = _Person(script, height)
+                    rng: np.random.Generator, others: tuple = ()) -> Track:
+    """Run a script; after its last action the person stands still until `duration`.
+    The person yields to the (already simulated) `others`."""
+    p = _Person(script, height, list(others))
     for a in script.actions:
         if isinstance(a, Walk):
             p.walk(a.path, a.speed)
@@ -197,6 +224,7 @@ class Follow:
     target: int
     distance: float = 1.2
     speed: float = 0.8
+    seconds: float | None = None  # None: until the end of the sequence
 
 
 @dataclass(frozen=True)
@@ -205,9 +233,10 @@ class RobotScript:
     actions: tuple = ()
 
 
-R_ACCEL = 0.5  # m/s^2
+R_ACCEL = 0.9  # m/s^2
 R_YAW_ACCEL = 1.5  # rad/s^2
 R_YAW_RATE = 0.8  # rad/s
+R_YIELD_DIST = 0.9  # m
 
 
 class _Robot:
@@ -227,15 +256,29 @@ class _Robot:
         if target_yaw is None:
             return 0.0
         err = _wrap(target_yaw - self.yaw)
-        return float(np.clip(np.sign(err) * np.sqrt(2 * R_YAW_ACCEL * 0.5 * abs(err)),
+        return float(_clamp(np.sign(err) * np.sqrt(2 * R_YAW_ACCEL * 0.5 * abs(err)),
                              -max_rate, max_rate))
 
+    def _yield(self, v_des):
+        """Stop rather than drive into a person (the teleoperator would)."""
+        v_des = np.asarray(v_des, float)
+        sp = np.hypot(*v_des)
+        if sp < 1e-6:
+            return v_des
+        for tr in self.tracks:
+            j = min(self.k, len(tr.x) - 1)
+            d = np.array([tr.x[j], tr.y[j]]) - self.p
+            dist = np.hypot(*d)
+            if dist < R_YIELD_DIST and d @ v_des > 0.3 * dist * sp:
+                return np.zeros(2)
+        return v_des
+
     def step(self, v_des, w_des):
-        dv = np.asarray(v_des, float) - self.v
+        dv = self._yield(v_des) - self.v
         lim = R_ACCEL * SIM_DT
         nrm = np.hypot(*dv)
         self.v = self.v + (dv if nrm <= lim else dv * lim / nrm)
-        self.w += float(np.clip(w_des - self.w, -R_YAW_ACCEL * SIM_DT, R_YAW_ACCEL * SIM_DT))
+        self.w += float(_clamp(w_des - self.w, -R_YAW_ACCEL * SIM_DT, R_YAW_ACCEL * SIM_DT))
         self.p = self.p + self.v * SIM_DT
         self.yaw = _wrap(self.yaw + self.w * SIM_DT)
         self.rows.append((self.p[0], self.p[1], self.yaw))
@@ -271,20 +314,37 @@ class _Robot:
                 break
             self.step((0.0, 0.0), 0.0)
 
+    @staticmethod
+    def _corner_factor(tr, b, k, d, ahead: float = 0.8) -> float:
+        """Slow down before the person's path turns, like a driver would."""
+        c = min(int(np.searchsorted(tr.arc, tr.arc[b] + ahead)), k)
+        d2 = np.array([tr.x[c] - tr.x[b], tr.y[c] - tr.y[b]])
+        n1, n2 = np.hypot(*d), np.hypot(*d2)
+        if n1 < 1e-3 or n2 < 0.2:
+            return 1.0
+        return max(0.35, float(d @ d2) / (n1 * n2))
+
     def follow(self, a: Follow):
+        """Drive along the person's own footsteps (breadcrumbs), so the robot goes where the
+        person could go, holding `distance` m of path behind them."""
         tr = self.tracks[a.target]
-        while self.k < self.n:
+        stop = self.n if a.seconds is None else min(self.n, self.k + int(a.seconds / SIM_DT))
+        b = 0  # breadcrumb: index into the person's track the robot heads for
+        while self.k < stop:
             k = min(self.k, len(tr.x) - 1)
-            person = np.array([tr.x[k], tr.y[k]])
-            goal_arc = tr.arc[k] - a.distance
-            j = int(np.searchsorted(tr.arc, goal_arc)) if goal_arc > 0 else None
-            d = (np.array([tr.x[j], tr.y[j]]) - self.p) if j is not None else np.zeros(2)
-            if np.hypot(*(person - self.p)) < 0.8 * a.distance:
-                d = np.zeros(2)
+            while b < k and np.hypot(tr.x[b] - self.p[0], tr.y[b] - self.p[1]) < 0.3:
+                b += 1
+            crumb = np.array([tr.x[b], tr.y[b]])
+            d = crumb - self.p
             dist = np.hypot(*d)
-            v = d / dist * min(a.speed, 1.2 * dist) if dist > 1e-3 else np.zeros(2)
-            look = person - self.p
-            self.step(v, self._yaw_cmd(float(np.arctan2(look[1], look[0])), 1.2))
+            gap = tr.arc[k] - tr.arc[b] + dist  # path length from robot to person
+            v = float(_clamp(1.5 * (gap - a.distance) + tr.speed[k], 0.0, a.speed))
+            v *= self._corner_factor(tr, b, k, d)
+            if b == k:  # close behind a person standing still: do not overshoot
+                v = min(v, 2.0 * dist)
+            v_cmd = d / dist * v if dist > 1e-3 else np.zeros(2)
+            look = np.array([tr.x[k], tr.y[k]]) - self.p
+            self.step(v_cmd, self._yaw_cmd(float(np.arctan2(look[1], look[0])), 1.2))
 
 
 def simulate_robot(script: RobotScript, tracks: list, duration: float) -> np.ndarray:
@@ -311,8 +371,8 @@ def simulate_robot(script: RobotScript, tracks: list, duration: float) -> np.nda
 def sample_pose(poses: np.ndarray, t: float) -> np.ndarray:
     """(x, y, yaw) at time t from a SIM_DT grid, with angle-aware interpolation."""
     f = t / SIM_DT
-    i = int(np.clip(np.floor(f), 0, len(poses) - 2))
-    a = float(np.clip(f - i, 0.0, 1.0))
+    i = int(_clamp(np.floor(f), 0, len(poses) - 2))
+    a = float(_clamp(f - i, 0.0, 1.0))
     p0, p1 = poses[i], poses[i + 1]
     yaw = p0[2] + a * _wrap(p1[2] - p0[2])
     return np.array([p0[0] + a * (p1[0] - p0[0]), p0[1] + a * (p1[1] - p0[1]), _wrap(yaw)])
@@ -324,7 +384,7 @@ def sample_poses(poses: np.ndarray, times: np.ndarray) -> np.ndarray:
 
 def track_at(tr: Track, t: float) -> dict:
     """Person state at time t (nearest grid step for the discrete fields)."""
-    k = int(np.clip(round(t / SIM_DT), 0, len(tr.x) - 1))
+    k = int(_clamp(round(t / SIM_DT), 0, len(tr.x) - 1))
     return dict(x=float(tr.x[k]), y=float(tr.y[k]), heading=float(tr.heading[k]),
                 speed=float(tr.speed[k]), gait_phase=float(tr.phase[k]),
                 posture=POSTURES[int(tr.posture[k])])

@@ -93,7 +93,7 @@ def _concatenated(core_type: str, core_text: str) -> str:
     return _SEP.join(parts)
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def _generated(core_type: str, msg_name: str) -> dict:
     return genpy.dynamic.generate_dynamic(core_type, _concatenated(core_type, msg_text(msg_name)))
 

@@ -1,0 +1,29 @@
+# pdt/BlobFilter: keeps blobs that fit a person, splits side-by-side groups (paper 3.2).
+# Inputs:  depth (32FC1 m), labels (32SC1), blobs (pdt/DepthBlobArray), time-synchronised.
+# Outputs: blobs_accepted, blobs_rejected (pdt/DepthBlobArray; rejected carry the reason).
+# Visible height and width are the blob's 1st-99th percentile extents, metres.
+
+# Farthest centroid depth, metres (default 8.0).
+max_distance: 8.0
+# Smallest visible surface, m^2 (default 0.06: a half-hidden torso).
+min_area: 0.06
+# Visible height limits, metres (defaults 0.4: torso only, legs occluded; 2.2).
+min_height: 0.4
+max_height: 2.2
+# Width limits, metres (defaults 0.15: side-on and partly hidden; 0.9: arms out).
+min_width: 0.15
+max_width: 0.9
+# Blobs wider than split_width (m, default 0.55) are split at head valleys; groups wider
+# than max_group_width (m, default 4.0) are rejected unsplit.
+split_width: 0.55
+max_group_width: 4.0
+# Top of the blob above the floor, metres (defaults 0.95: seated people ~1.0-1.45; 2.3).
+min_top_height: 0.95
+max_top_height: 2.3
+# Minimum visible height / width (default 0.6).
+min_aspect: 0.6
+# Splitting: top-height profile bin (m, default 0.04); heads at least split_min_separation
+# apart (m, default 0.3) rising split_min_prominence above the valley (m, default 0.12).
+split_bin: 0.04
+split_min_separation: 0.3
+split_min_prominence: 0.12

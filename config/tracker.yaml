@@ -1,0 +1,110 @@
+# pdt/Tracker: multi-person Kalman tracker (paper sec. 3.3 + re-identification).
+# Inputs:  detections (pdt/DetectedPersonArray, positions in base_frame)
+#          odom (nav_msgs/Odometry, base_frame in odom_frame), unless use_tf_odom is true.
+# Outputs: tracks (pdt/TrackedPersonArray, base_frame), tracks_odom (same, odom_frame),
+#          markers (visualization_msgs/MarkerArray), poses (geometry_msgs/PoseArray),
+#          mbot_person_estimated_data (pdt/MBOTpersonGTData, posePerson in the robot frame).
+
+# --- frames and odometry ---
+# Frame of the detections and of `tracks` (default base_link; other frames are skipped).
+base_frame: base_link
+# Fixed odometry frame of `tracks_odom` and of the odometry pose (default odom, REP 105).
+odom_frame: odom
+# Read the robot pose from tf odom_frame->base_frame at the detection stamp instead of the
+# odom topic (default false).
+use_tf_odom: false
+# Odometry older than this at the detection stamp counts as missing: the filter predicts
+# without ego-motion and a throttled warning is printed; seconds (default 0.5).
+odom_stale_time: 0.5
+# A detection stamp this much earlier than the previous one means the bag restarted: the
+# tracker is reset with a warning. Smaller backward steps (and duplicates) are dropped;
+# seconds (default 1.0).
+reset_backwards_time: 1.0
+# Compensate the robot's ego-motion (default true; false only for experiments).
+ego_motion: true
+# Add the odometry increment's uncertainty (2 % of distance and angle) to P (default true).
+odometry_noise: true
+
+# --- association ---
+# paper: greedy nearest by distance, displacement + blob-size gate (the paper's matching);
+# global: Hungarian on Mahalanobis + size cost with a chi-square gate (default global).
+# The detection message has no colour histogram, so the appearance cue is unused here.
+association_mode: global
+# No pair farther apart than this, metres (default 2.5).
+max_distance: 2.5
+# Relative width/height change |a-b|/max(a,b) above which a blob is another object, no unit
+# (default 0.5).
+size_gate: 0.5
+# Paper mode: allowed displacement = paper_gate_base + paper_max_speed * (time since the
+# track's last hit); metres (default 0.3) and m/s (default 2.0).
+paper_gate_base: 0.3
+paper_max_speed: 2.0
+# Global mode: gate on the squared Mahalanobis distance, no unit (default 9.21 = 99 %, 2 dof).
+chi2_gate: 9.21
+# Global mode: weight of the squared relative size difference in the cost (default 1.0).
+size_weight: 1.0
+# Running-average rate of a track's size model per matched frame, no unit (default 0.1).
+model_rate: 0.1
+# Metric blob size from the pixel box: width = bbox_width * position_camera.z / camera_fx;
+# pixels (default 525, Kinect v1).
+camera_fx: 525.0
+
+# --- motion model ---
+# Continuous white-acceleration noise, m/s^(3/2) (default 0.7): the velocity std grows by
+# sigma_a per sqrt(second) without measurements. Lower = smoother velocity but tracks lost
+# on sharp turns (0.3 and 0.5 lost people reversing direction in bench_tracker).
+sigma_a: 0.7
+# Velocity std of a new track, m/s (default 0.5).
+initial_sigma_v: 0.5
+# Speed estimates are clipped to this, m/s (default 3.0).
+max_speed: 3.0
+
+# --- measurement noise (used when a detection has no valid covariance) ---
+# Use a detection's position_covariance when both variances are in (0, 9999) (default true).
+use_detection_covariance: true
+# sigma along the viewing ray = depth_noise_coeff * d^2, 1/m (default 1.425e-3, Kinect v1).
+depth_noise_coeff: 1.425e-3
+# sigma across the ray = lateral_noise_base + lateral_noise_per_m * d; m (default 0.03) and
+# m per m (default 0.01).
+lateral_noise_base: 0.03
+lateral_noise_per_m: 0.01
+# Isotropic body-centre ambiguity, metres (default 0.05).
+body_noise: 0.05
+
+# --- camera field of view on the ground plane of base_frame ---
+# Camera position and heading on the robot: metres (default 0.10, 0.0) and degrees (default 0).
+camera_x: 0.10
+camera_y: 0.0
+camera_yaw_deg: 0.0
+# Horizontal half field of view, degrees (default 28.5, Kinect v1).
+fov_half_angle_deg: 28.5
+# Usable range from the camera, metres (defaults 0.5 and 8.0).
+fov_min_range: 0.5
+fov_max_range: 8.0
+# A track counts as in view only this far inside the FOV: degrees (default 3.0), metres
+# (default 0.2).
+fov_margin_deg: 3.0
+fov_margin_range: 0.2
+
+# --- track lifecycle ---
+# Confirmed after confirm_hits hits within the first confirm_window frames (default 4 of 5;
+# 3 of 5 let ~6 clutter tracks per 1000 frames through at 2 clutter detections per frame).
+confirm_hits: 4
+confirm_window: 5
+# A tentative track unmatched this long is dropped, seconds (default 0.5).
+tentative_timeout: 0.5
+# A confirmed track unmatched this long while predicted inside the FOV is deleted, seconds
+# (default 2.0).
+confirmed_timeout: 2.0
+# A confirmed track unmatched this long in total (out of view included) is deleted; within
+# it a returning person keeps the id, seconds (default 5.0).
+reid_window: 5.0
+# Velocity decay time constant of an unmatched confirmed track, seconds (default 0.5): a
+# lost walker's prediction stops ~tau * speed beyond the point where he was lost.
+coast_velocity_tau: 0.5
+# An unmatched detection this close to a track updated in the same frame is a duplicate,
+# not a new person, metres (default 0.3).
+duplicate_distance: 0.3
+# mbot_person_estimated_data may report a coasting (unmatched, predicted) confirmed track
+# (default true); false: only tracks matched in this frame.
+estimate_includes_coasting: true

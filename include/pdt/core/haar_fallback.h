@@ -1,0 +1,108 @@
+// Haar upper-body fallback (paper section 3.2): run only when the HOG layer found nobody,
+// on the image regions where a person could still be (e.g. blobs the filter rejected for
+// touching a wall). Asynchronous by default, as in the paper: a worker thread with a
+// single-slot queue, so the caller never waits for the cascade; a result comes back
+// tagged with its frame id and the caller uses it only while it is fresh enough.
+#pragma once
+
+#include <opencv2/core.hpp>
+#include <opencv2/objdetect.hpp>
+
+#include <condition_variable>
+#include <cstdint>
+#include <functional>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+namespace pdt {
+
+struct HaarParams {
+  // From Debian's opencv-data (Kruppa et al. upper-body cascade, 22x18 window).
+  std::string cascade_path = "/usr/share/opencv4/haarcascades/haarcascade_upperbody.xml";
+  bool asynchronous = true;      // false: run in the caller's thread (offline evaluation)
+  int max_latency_frames = 1;    // a result of frame f is used up to frame f + this (default 1)
+  double scale_factor = 1.1;     // cascade pyramid step (default 1.1)
+  int min_neighbors = 3;         // merged raw hits needed for a detection (default 3)
+  int max_region_side = 200;     // px: larger regions are downscaled to this first (default 200)
+  int min_size = 24;             // px in the (downscaled) region: smallest window tried
+};
+
+struct HaarDetection {
+  cv::Rect rect;       // full-image pixels
+  int neighbours = 0;  // raw cascade hits merged into this one (the confidence)
+};
+
+// One region, already grey and cropped (a copy: the caller's image may be reused).
+struct HaarRegion {
+  cv::Rect rect;  // full-image pixels
+  cv::Mat gray;   // CV_8UC1 crop of `rect`
+};
+
+struct HaarRequest {
+  uint64_t frame_id = 0;
+  std::vector<HaarRegion> regions;
+};
+
+struct HaarResult {
+  uint64_t frame_id = 0;
+  std::vector<HaarDetection> detections;
+  double elapsed_ms = 0.0;  // worker time spent on this request
+};
+
+using HaarDetectFn = std::function<std::vector<HaarDetection>(const HaarRequest&)>;
+
+// Crops `regions` (clipped to the image, empty ones dropped) from `bgr` into a request.
+HaarRequest makeHaarRequest(uint64_t frame_id, const cv::Mat& bgr,
+                            const std::vector<cv::Rect>& regions);
+
+// The cascade itself. Throws std::runtime_error naming the path if it cannot be loaded.
+class HaarCascadeDetector {
+ public:
+  explicit HaarCascadeDetector(const HaarParams& params);
+  std::vector<HaarDetection> detect(const HaarRequest& request);
+
+ private:
+  HaarParams params_;
+  cv::CascadeClassifier cascade_;
+};
+
+class HaarFallback {
+ public:
+  explicit HaarFallback(const HaarParams& params);  // cascade from params.cascade_path
+  HaarFallback(const HaarParams& params, HaarDetectFn detect);  // injected (tests)
+  ~HaarFallback();
+  HaarFallback(const HaarFallback&) = delete;
+  HaarFallback& operator=(const HaarFallback&) = delete;
+
+  // Asynchronous: hands the request to the worker and returns at once; a request the
+  // worker has not started yet is replaced (counted in droppedRequests). Synchronous:
+  // runs it now and the result is ready for the next poll().
+  void submit(HaarRequest request);
+  // The newest finished result not yet taken, if any.
+  std::optional<HaarResult> poll();
+  // poll(), keeping the result only if it belongs to a frame in
+  // [frame_id - max_latency_frames, frame_id]; older results are dropped.
+  std::optional<HaarResult> pollFresh(uint64_t frame_id);
+
+  uint64_t droppedRequests() const;
+  bool asynchronous() const { return params_.asynchronous; }
+
+ private:
+  void workerLoop();
+  HaarResult run(const HaarRequest& request);
+
+  HaarParams params_;
+  HaarDetectFn detect_;
+  mutable std::mutex mutex_;
+  std::condition_variable wake_;
+  std::optional<HaarRequest> pending_;
+  std::optional<HaarResult> result_;
+  uint64_t dropped_ = 0;
+  bool stop_ = false;
+  std::thread worker_;
+};
+
+}  // namespace pdt

@@ -1,0 +1,80 @@
+// HOG + linear SVM person classifier run on segmented blobs only (paper section 3.2). The
+// blob's geometry says where a person would stand and how tall they would appear, so HOG
+// is evaluated at one to three scales on a small region around that spot instead of a
+// full-image multi-scale scan; that is what keeps it inside the per-frame budget.
+#pragma once
+
+#include <opencv2/core.hpp>
+#include <opencv2/objdetect.hpp>
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace pdt {
+
+enum class HogModel {
+  kOpenCvDefault,  // cv::HOGDescriptor::getDefaultPeopleDetector (Dalal-Triggs, INRIA)
+  kFile,           // our linear SVM (scripts/train_hog_svm.py), loaded from model_path
+};
+
+struct HogParams {
+  HogModel model = HogModel::kOpenCvDefault;
+  std::string model_path;        // YAML from train_hog_svm.py (used when model == kFile)
+  double hit_threshold = 0.0;    // SVM margin above which a window is a person (default 0)
+  // Body scales tried, as factors on the expected pixel height (default 0.9, 1.0, 1.1):
+  // the height estimate from the blob's top and the floor is good to ~10%.
+  // Tried in this order; with stop_at_first_hit the rest are skipped after a person hit.
+  std::vector<float> scales{1.0f, 0.9f, 1.1f};
+  bool stop_at_first_hit = true;  // (default true)
+  // Window positions searched each side of the expected spot, in block strides (8 window
+  // px). 2 covers the centroid's shift when an arm or a bag is segmented with the body.
+  int search_strides = 2;
+  // Layout of a person in the window (both models): INRIA-style 16 px margins on 128 rows.
+  float top_margin = 16.0f;      // window px above the head (default 16)
+  float body_height = 96.0f;     // window px from head top to feet (default 96)
+};
+
+// Where a standing person would appear, full-resolution pixels. Feet or head may lie
+// outside the image (cut bodies): the window is then filled by replicating the border,
+// the same way the training crops were made.
+struct PersonWindow {
+  float u = 0.0f;         // column of the body axis
+  float v_top = 0.0f;     // row of the head top
+  float v_bottom = 0.0f;  // row of the ground point below the body
+};
+
+struct HogHit {
+  double score = 0.0;  // best SVM margin over the searched windows (no unit)
+  cv::Rect rect;       // the best window's body region, full-image pixels
+  bool person = false; // score > hit_threshold
+};
+
+// The window extracted for a PersonWindow at `scale`, with `search_px` extra window
+// pixels on every side (anti-aliased resize, border replicated). scripts/train_hog_svm.py
+// mirrors this function; change both together.
+cv::Mat extractWindowRegion(const cv::Mat& image, const PersonWindow& w, float scale,
+                            const cv::Size& win_size, float top_margin, float body_height,
+                            int search_px, cv::Point2f* origin = nullptr,
+                            float* px_per_window_px = nullptr);
+
+class HogClassifier {
+ public:
+  // Throws std::runtime_error when the model file is missing or malformed.
+  explicit HogClassifier(const HogParams& params);
+
+  // Best window around `w` over all scales; nullopt if no window fits the image at all.
+  std::optional<HogHit> classify(const cv::Mat& bgr, const PersonWindow& w) const;
+
+  const cv::HOGDescriptor& descriptor() const { return hog_; }
+  const HogParams& params() const { return params_; }
+
+ private:
+  HogParams params_;
+  cv::HOGDescriptor hog_;
+};
+
+// Loads a detector saved by train_hog_svm.py into `hog` (window size, detector vector).
+void loadHogModel(const std::string& path, cv::HOGDescriptor& hog);
+
+}  // namespace pdt

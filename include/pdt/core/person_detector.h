@@ -1,0 +1,110 @@
+// The integrated person detector (paper section 3.2, Fig. 2): depth segmentation -> 3D blob
+// filter -> HOG on the surviving blobs -> Haar upper-body fallback only when HOG found
+// nobody. Each layer shrinks the image area the next, costlier one looks at.
+#pragma once
+
+#include <opencv2/core.hpp>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "pdt/core/blob_filter.h"
+#include "pdt/core/camera.h"
+#include "pdt/core/haar_fallback.h"
+#include "pdt/core/hog_classifier.h"
+#include "pdt/core/segmentation.h"
+#include "pdt/core/sensor_model.h"
+
+namespace pdt {
+
+// Which layer confirmed a detection; values are msg/DetectedPerson.msg's DETECTOR_*.
+enum class DetectorLayer : uint8_t { kHog = 0, kHaar = 1, kDepth = 2 };
+
+struct PersonDetectorParams {
+  SegmentationParams segmentation;
+  BlobFilterParams filter;
+  HogParams hog;
+  HaarParams haar;
+  bool use_haar = true;            // the fallback layer (default on)
+  // Report accepted blobs that no classifier confirmed as DETECTOR_DEPTH (default off: the
+  // paper's detector only reports classifier-confirmed people).
+  bool emit_depth_only = false;
+  // Person height assumed when the blob's top is cut by the image border or unknown.
+  float default_person_height = 1.7f;  // m (default 1.7)
+  float max_person_height = 2.1f;      // m; clamps the blob's top height (default 2.1)
+  // Haar regions: rejected blobs that may hide a person (merged with a wall or furniture:
+  // too wide / too tall / top too high / too flat) and accepted blobs HOG turned down.
+  float haar_region_pad = 0.2f;       // fraction of the bbox added on each side (0.2)
+  float haar_max_depth = 4.5f;        // m; farther the upper body is under ~60 px (4.5)
+  int haar_max_regions = 4;           // nearest regions first (default 4)
+  float haar_min_width_m = 0.25f;     // metric width limits of a Haar upper body (0.25)
+  float haar_max_width_m = 1.1f;      // m (default 1.1)
+  // Non-maximum suppression: two detections closer than this on the floor are one person.
+  float nms_ground_distance = 0.35f;  // m (default 0.35)
+  MeasurementNoise noise;             // R of the reported ground point (sensor_model.h)
+};
+
+struct PersonDetection {
+  DetectorLayer layer = DetectorLayer::kHog;
+  double confidence = 0.0;  // HOG: SVM margin; Haar: merged neighbour count
+  Eigen::Vector3f position_camera = Eigen::Vector3f::Zero();  // body centroid, optical frame
+  Eigen::Vector3f position_base = Eigen::Vector3f::Zero();    // ground point, base_link
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();       // of position_base, m^2; z unset
+  cv::Rect bbox;     // full-image pixels
+  int blob = -1;     // index into PersonDetectionResult::blobs.accepted; -1 for Haar
+};
+
+struct DetectorTimings {  // ms, measured in the caller's thread
+  double segmentation = 0.0;
+  double filter = 0.0;  // blob extraction, splitting and the statistical filter
+  double hog = 0.0;
+  double haar = 0.0;    // request building, plus the cascade itself in synchronous mode
+  double total = 0.0;
+};
+
+struct PersonDetectionResult {
+  std::vector<PersonDetection> persons;
+  BlobFilterResult blobs;
+  std::vector<HogHit> hog;         // per accepted blob (score -inf if no window fitted)
+  FloorEstimate floor;
+  bool haar_requested = false;     // a fallback request was submitted for this frame
+  std::optional<uint64_t> haar_frame;  // frame of the Haar result used, if any
+  DetectorTimings timings;
+};
+
+class PersonDetector {
+ public:
+  // `haar`: injected fallback detector (tests); empty = the cascade from params.haar.
+  // Throws std::runtime_error when a model or cascade file cannot be loaded.
+  explicit PersonDetector(const PersonDetectorParams& params, HaarDetectFn haar = {});
+
+  // `bgr` CV_8UC3 registered to `depth` (CV_32FC1 metres, NaN invalid). `T_base_camera`:
+  // the camera mounting (base_link <- optical); without it the floor estimate defines
+  // base_link (camera straight above the origin, no yaw). `frame_id` must increase.
+  PersonDetectionResult detect(const cv::Mat& bgr, const cv::Mat& depth,
+                               const CameraIntrinsics& intrinsics,
+                               const std::optional<Eigen::Isometry3f>& T_base_camera,
+                               uint64_t frame_id);
+
+  const PersonDetectorParams& params() const { return params_; }
+
+ private:
+  PersonDetectorParams params_;
+  HogClassifier hog_;
+  std::unique_ptr<HaarFallback> haar_;
+  SegmentationResult seg_;  // buffers reused across frames
+};
+
+// Where a person standing in `blob` would appear (see HogClassifier), from the floor.
+PersonWindow personWindow(const Blob& blob, const FloorEstimate& floor,
+                          const CameraIntrinsics& k, const PersonDetectorParams& params);
+
+// base_link <- optical implied by a floor estimate: camera `offset` above the origin,
+// pitched as the floor normal says, no roll or yaw.
+Eigen::Isometry3f mountingFromFloor(const FloorPlane& floor);
+
+}  // namespace pdt

@@ -1,0 +1,92 @@
+// Planes in the depth image's point cloud: a constrained RANSAC fit, the floor estimate and
+// the large vertical planes (walls) that the robust segmentation cuts away.
+#pragma once
+
+#include <opencv2/core.hpp>
+
+#include <cmath>
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <vector>
+
+#include "pdt/core/camera.h"
+
+namespace pdt {
+
+// Kinect v1 axial depth noise (Khoshelham & Elberink 2012): sigma_z(d) = 1.425e-3 d^2.
+inline float depthSigma(float z) { return 1.425e-3f * z * z; }
+
+struct PlaneRansacParams {
+  int iterations = 60;         // hypotheses per fit (default 60)
+  float inlier_base = 0.03f;   // m: a point is an inlier within base + sigmas * sigma_z(d)
+  float inlier_sigmas = 2.0f;  // (default 2)
+  int score_subset = 400;      // points scored per hypothesis; the winner is rescored on all
+};
+
+struct PlaneFit {
+  FloorPlane plane;  // signed distance = normal . p + offset; offset >= 0 (camera side +)
+  int inliers = 0;
+};
+
+// Rejects a hypothesis before it is scored (orientation / offset constraints).
+using PlaneAccept = std::function<bool(const FloorPlane&)>;
+
+inline bool planeInlier(const FloorPlane& plane, const Eigen::Vector3f& p,
+                        const PlaneRansacParams& rp) {
+  return std::abs(plane.height(p)) < rp.inlier_base + rp.inlier_sigmas * depthSigma(p.z());
+}
+
+// RANSAC over `pts`, least-squares refit on the inliers. Deterministic for a given seed.
+std::optional<PlaneFit> fitPlaneRansac(const std::vector<Eigen::Vector3f>& pts,
+                                       const PlaneRansacParams& params, const PlaneAccept& accept,
+                                       uint32_t seed);
+
+enum class FloorSource { kNone, kMounting, kEstimated, kMountingRefined };
+
+struct FloorEstimate {
+  FloorSource source = FloorSource::kNone;
+  FloorPlane plane;  // valid unless source == kNone
+  int inliers = 0;   // RANSAC support at the sampling grid (0 when taken from the mounting)
+  bool valid() const { return source != FloorSource::kNone; }
+};
+
+struct FloorParams {
+  bool estimate = true;              // RANSAC the floor (refining the mounting when given)
+  float lower_fraction = 0.6f;       // only the lowest fraction of rows are floor candidates
+  float max_candidate_depth = 6.0f;  // m; farther floor points are too noisy to help
+  float max_tilt_deg = 40.0f;        // no mounting: max angle of the floor normal to camera -y
+  float min_camera_height = 0.2f;    // m; no mounting: plausible camera heights
+  float max_camera_height = 2.5f;    // m
+  float prior_max_angle_deg = 8.0f;  // mounting given: max deviation of the refined normal
+  float prior_max_offset = 0.15f;    // m; mounting given: max deviation of the camera height
+  int min_inliers = 120;             // RANSAC support needed to trust an estimate
+  int grid_step = 4;                 // working-resolution pixels between candidate samples
+  PlaneRansacParams ransac;
+};
+
+// `points`: CV_32FC3 optical-frame points (NaN = invalid) at the working resolution.
+FloorEstimate estimateFloor(const cv::Mat& points, const FloorParams& params,
+                            const std::optional<FloorPlane>& mounting);
+
+struct WallParams {
+  bool enabled = true;
+  int max_walls = 4;                  // planes tried per frame (default 4)
+  float max_normal_tilt_deg = 15.0f;  // a wall's normal is within this of horizontal
+  // A connected inlier region is wall if it is larger than a group of people could be:
+  float min_area = 1.5f;              // m^2 of plane surface (default 1.5), or
+  float min_width = 2.0f;             // m of horizontal extent (default 2.0), or
+  float min_height = 2.2f;            // m of vertical extent (default 2.2: taller than people)
+  int min_inliers = 150;              // RANSAC support at the sampling grid (default 150)
+  int grid_step = 4;                  // working-resolution pixels between candidate samples
+  PlaneRansacParams ransac{60, 0.03f, 2.0f, 400};
+};
+
+// Sets `wall_mask` (CV_8UC1, 255 = wall) over the working image for the pixels of large
+// vertical planes among the `candidates` (CV_8UC1 != 0). `up` is the floor normal (or the
+// camera's -y). `pixel_area` = downsample^2 / (fx fy): a pixel's area at depth z is
+// pixel_area * z^2 / cos(incidence). Returns the number of wall pixels.
+int findWalls(const cv::Mat& points, const cv::Mat& candidates, const Eigen::Vector3f& up,
+              float pixel_area, const WallParams& params, cv::Mat& wall_mask);
+
+}  // namespace pdt

@@ -1,0 +1,84 @@
+// Depth segmentation into candidate regions (paper section 3.1). Two modes:
+//  - kPaper: the paper's eqs. 1-3 (static threshold times the complement of a local
+//    multi-level Otsu border map on the depth-as-gray image); see segmentation_paper.cpp.
+//  - kRobust (ours): floor and wall removal plus region growing that stops at depth
+//    discontinuities larger than the Kinect's noise; see segmentation.cpp.
+// Both work on a stride-subsampled image (`downsample`) and report labels at that working
+// resolution; Blob extraction maps them back to full-resolution pixels.
+#pragma once
+
+#include <opencv2/core.hpp>
+
+#include <optional>
+
+#include "pdt/core/camera.h"
+#include "pdt/core/plane_fit.h"
+
+namespace pdt {
+
+enum class SegmentationMode { kPaper, kRobust };
+
+struct PaperSegmentationParams {
+  float static_threshold = 4.5f;  // m: T_static of eq. 2 (default 4.5; the paper gives none)
+  int tiles_x = 8;                // local Otsu tiles across the working image (default 8)
+  int tiles_y = 6;                // ... and down (default 6)
+  int levels = 3;                 // Otsu thresholds per tile, i.e. levels + 1 depth classes
+  float min_class_entropy = 1.5f; // bits: a class with a flatter-than-this histogram is not split
+  int min_tile_pixels = 50;       // valid pixels a tile needs to get thresholds of its own
+};
+
+struct RobustSegmentationParams {
+  float max_depth = 8.0f;      // m: farther pixels are ignored (default 8)
+  // Neighbours join one region if |z1 - z2| <= edge_k * sigma_z(z) + edge_c.
+  float edge_k = 3.0f;         // no unit (default 3)
+  float edge_c = 0.03f;        // m (default 0.03 at downsample 2)
+  // Pixels lower than floor_margin + floor_sigmas * sigma_z(d) above the floor are floor.
+  float floor_margin = 0.05f;  // m (default 0.05)
+  float floor_sigmas = 2.0f;   // (default 2)
+  WallParams walls;
+};
+
+struct SegmentationParams {
+  SegmentationMode mode = SegmentationMode::kRobust;
+  int downsample = 2;          // stride of the working image (2: 640x480 -> 320x240)
+  int min_region_pixels = 25;  // working-resolution pixels; smaller regions are dropped
+  PaperSegmentationParams paper;
+  RobustSegmentationParams robust;
+  FloorParams floor;
+};
+
+struct SegmentationResult {
+  cv::Mat labels;       // CV_32SC1 at working resolution: 0 = none, 1..num_regions
+  int num_regions = 0;
+  cv::Mat points;       // CV_32FC3 optical-frame points at working resolution, NaN invalid
+  int downsample = 1;
+  cv::Size full_size;   // size of the input depth image
+  CameraIntrinsics intrinsics;  // of the full-resolution image
+  FloorEstimate floor;  // estimated or from the mounting; kNone if neither
+  int floor_pixels = 0; // working pixels removed as floor (robust mode)
+  int wall_pixels = 0;  // working pixels removed as wall (robust mode)
+};
+
+// `depth`: CV_32FC1 metres, NaN (or <= 0) invalid, as toMetricDepth produces.
+// `T_base_camera`: optional mounting (see floorFromMounting); used as the floor, refined by
+// RANSAC when params.floor.estimate. `out` buffers are reused across calls.
+// Throws std::invalid_argument on an empty or non-CV_32FC1 image or bad parameters.
+void segmentDepth(const cv::Mat& depth, const CameraIntrinsics& intrinsics,
+                  const SegmentationParams& params,
+                  const std::optional<Eigen::Isometry3f>& T_base_camera, SegmentationResult& out);
+
+// Rebuilds a SegmentationResult from its published parts (the labels image, the metric
+// depth it came from and the floor), so that a later stage in another nodelet can run the
+// blob filter (which needs the points to split blobs) without segmenting again.
+// Throws std::invalid_argument when `labels` (CV_32SC1) does not match depth / downsample.
+void restoreSegmentation(const cv::Mat& depth, const cv::Mat& labels,
+                         const CameraIntrinsics& intrinsics, int downsample,
+                         const FloorEstimate& floor, SegmentationResult& out);
+
+// Paper mode on a prepared result (points, floor filled in): writes labels / num_regions.
+void segmentPaper(const SegmentationParams& params, SegmentationResult& out);
+
+// Relabels 1..n by descending size, dropping regions smaller than min_pixels; returns n.
+int compactLabels(cv::Mat& labels, int max_label, int min_pixels);
+
+}  // namespace pdt

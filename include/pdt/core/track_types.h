@@ -1,0 +1,63 @@
+// Plain data exchanged with the tracker: what a detector hands in, what a track holds.
+#pragma once
+
+#include <Eigen/Core>
+#include <cmath>
+#include <cstdint>
+#include <optional>
+#include <opencv2/core.hpp>
+
+#include "pdt/core/kalman_track.h"
+
+namespace pdt {
+
+struct Detection {
+  Eigen::Vector2d position = Eigen::Vector2d::Zero();  // ground point in base_link, m
+  // Position covariance in base_link, m^2; without it R comes from the sensor model.
+  std::optional<Eigen::Matrix2d> covariance;
+  double width = NAN;   // metric body width, m; NaN = unknown (no size cue)
+  double height = NAN;  // metric body height, m; NaN = unknown
+  // Torso colour histogram (CV_32F, e.g. 8x8 hue-saturation); empty = no appearance cue.
+  cv::Mat histogram;
+};
+
+enum class TrackState : std::uint8_t {
+  kTentative = 0,  // not yet confirmed by enough hits
+  kConfirmed = 1,  // confirmed and matched in this frame
+  kCoasting = 2,   // confirmed, predicted without a measurement (missed, occluded, out of view)
+};
+
+struct Track {
+  std::uint32_t id = 0;  // unique, never reused within a Tracker's life
+  TrackState state = TrackState::kTentative;
+  KalmanTrack kf;        // x = (x, y, vx, vy) in base_link at the current time
+  double created = 0.0;        // s, time of the first detection
+  double last_hit = 0.0;       // s, time of the last associated detection
+  double unseen_in_view = 0.0; // s spent unmatched while predicted inside the FOV
+  int hits = 0;                // frames with an associated detection
+  int misses = 0;              // consecutive frames without one
+  int frames = 0;              // frames since creation (for the N-of-M confirmation)
+  std::uint32_t hit_history = 0;  // bit k set = hit k frames ago
+  bool matched = false;        // updated by a detection in the current frame
+  bool in_view = true;         // predicted position inside the camera FOV (with margin)
+  double width = NAN;          // running average of the matched detections' sizes, m
+  double height = NAN;
+  cv::Mat histogram;           // running average of the matched detections' histograms
+
+  double age(double now) const { return now - created; }
+  bool isConfirmed() const { return state != TrackState::kTentative; }
+};
+
+// Why a step did what it did; the nodelet reports it.
+struct StepStatus {
+  bool accepted = false;            // false: time did not advance, nothing changed
+  bool ego_motion_applied = false;  // false on the first frame or without valid odometry
+  bool odometry_missing = false;    // compensation wanted but odometry invalid
+  double dt = 0.0;                  // s since the previous accepted step
+  int detections_rejected = 0;      // non-finite position / covariance
+  int matched = 0;
+  int created = 0;
+  int deleted = 0;
+};
+
+}  // namespace pdt

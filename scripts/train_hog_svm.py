@@ -1,0 +1,302 @@
+#!/usr/bin/env python3
+"""Train the project's HOG linear SVM (models/hog_svm_pdt.yml) on the synthetic TRAIN split.
+
+Reproduce the shipped model (deterministic; bags are generated on first use):
+    .venv/bin/python scripts/train_hog_svm.py --generate
+
+Positives: every GT person with visible_fraction >= --min-visible (partial bodies, people
+cut by the image border or hidden behind furniture included), cropped with the window the
+C++ HogClassifier places from a blob (head top at the visible top or the projected head,
+feet at the ground point), jittered and mirrored. Negatives: person-sized windows at random
+ground points away from every visible person, then hard negatives mined with a first model.
+Validation holds out whole scenarios (--val-scenarios). Writes window size and the HOG
+detector vector (weights, bias: score = w.x + b) as OpenCV YAML.
+
+Arguments:
+  --bags DIR             train-split bags, one per scenario (default out/hog_train_bags)
+  --generate             render missing bags with pdt_synth (train split, --rate fps)
+  --rate HZ              frame rate of generated bags (default 2)
+  --scenarios LIST       comma-separated scenario names (default: all library scenarios)
+  --val-scenarios LIST   held out for validation (default three_people,lighting_change)
+  --min-visible F        smallest visible_fraction of a positive (default 0.3)
+  --jitter N             jittered copies per positive, each also mirrored (default 2)
+  --neg-per-frame N      random negatives per frame (default 6)
+  --mine-per-frame N     windows scored per frame when mining (default 40)
+  --max-hard N           hard negatives added (default 6000)
+  --lam F                L2 regularisation of the SVM (default 1e-3)
+  --prior {none,default} regularise towards OpenCV's default people detector (trained on
+                         real INRIA people) instead of 0 (default: default)
+  --seed N               sampling seed (default 0)
+  --out PATH             model file (default models/hog_svm_pdt.yml)
+"""
+
+from __future__ import annotations
+
+import os
+
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")  # bit-reproducible sums
+os.environ.setdefault("OMP_NUM_THREADS", "1")
+
+import argparse  # noqa: E402
+import math  # noqa: E402
+import sys  # noqa: E402
+from dataclasses import dataclass  # noqa: E402
+from pathlib import Path  # noqa: E402
+
+import cv2  # noqa: E402
+import numpy as np  # noqa: E402
+from tqdm import tqdm  # noqa: E402
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT / "scripts"))
+
+from pdt_hog.window import (  # noqa: E402
+    WIN,
+    PersonWindow,
+    extract_window,
+    make_hog,
+    train_linear_svm,
+    window_rect,
+)
+
+RGB_TOPIC = "/mbot06/camera/rgb/image_raw"
+GT_TOPIC = "/pdt/gt/persons"
+FX = FY = 525.0
+CX, CY = 319.5, 239.5
+
+
+@dataclass
+class Frame:
+    bgr: np.ndarray
+    t_cw: np.ndarray  # world -> camera optical, 4x4
+    persons: list  # pdt/PersonGroundTruth
+
+
+def yaw_of(q) -> float:
+    return math.atan2(2 * (q.w * q.z + q.x * q.y), 1 - 2 * (q.y * q.y + q.z * q.z))
+
+
+def project(t_cw: np.ndarray, p_world) -> tuple[float, float, float]:
+    p = t_cw @ np.array([p_world[0], p_world[1], p_world[2], 1.0])
+    return FX * p[0] / p[2] + CX, FY * p[1] / p[2] + CY, p[2]
+
+
+def ensure_bags(args, names: list[str]) -> list[Path]:
+    from pdt_synth import generate, scenarios
+
+    out = []
+    for name in names:
+        path = Path(args.bags) / f"{name}.bag"
+        if not path.exists():
+            if not args.generate:
+                sys.exit(f"missing {path}; run with --generate (or pdt_generate --split train)")
+            path.parent.mkdir(parents=True, exist_ok=True)
+            print(f"generating {path} (train split, {args.rate} Hz)", flush=True)
+            generate.generate(scenarios.get(name, "train"), path, generate.Options(rate=args.rate))
+        out.append(path)
+    return out
+
+
+def read_frames(path: Path) -> list[Frame]:
+    import rosbag
+    from pdt_synth.render import camera_pose_world
+
+    images, gts = {}, {}
+    with rosbag.Bag(str(path)) as bag:
+        for topic, msg, _ in bag.read_messages(topics=[RGB_TOPIC, GT_TOPIC]):
+            key = msg.header.stamp.to_nsec()
+            if topic == RGB_TOPIC:
+                images[key] = np.frombuffer(msg.data, np.uint8).reshape(msg.height, msg.width, 3)
+            else:
+                gts[key] = msg
+    frames = []
+    for key in sorted(set(images) & set(gts)):
+        g = gts[key]
+        pose = (g.robot_pose_world.position.x, g.robot_pose_world.position.y,
+                yaw_of(g.robot_pose_world.orientation))
+        t_cw = np.linalg.inv(camera_pose_world(pose))
+        frames.append(Frame(images[key], t_cw, list(g.persons)))
+    return frames
+
+
+def person_window(f: Frame, p) -> PersonWindow | None:
+    """The window C++ derives from the person's blob: body axis at the centroid's column,
+    top at the visible head top (projected head when the body is cut at the image top),
+    bottom at the projected ground point."""
+    c = p.centroid_camera
+    if c.z <= 0.3:
+        return None
+    g = (p.position_world.x, p.position_world.y, 0.0)
+    _, v_bottom, zb = project(f.t_cw, g)
+    _, v_head, zh = project(f.t_cw, (g[0], g[1], p.height))
+    if zb <= 0.3 or zh <= 0.3:
+        return None
+    v_top = float(p.bbox_y) if p.bbox_y > 2 else v_head
+    w = PersonWindow(FX * c.x / c.z + CX, v_top, v_bottom)
+    return w if w.v_bottom - w.v_top > 24 else None
+
+
+def positives(f: Frame, args, rng, hog) -> list[np.ndarray]:
+    feats = []
+    for p in f.persons:
+        if not p.in_view or p.visible_fraction < args.min_visible or p.bbox_width == 0:
+            continue
+        w = person_window(f, p)
+        if w is None:
+            continue
+        for j in range(args.jitter + 1):
+            h = w.v_bottom - w.v_top
+            s = 1.0 if j == 0 else rng.uniform(0.92, 1.08)
+            jw = w if j == 0 else PersonWindow(w.u + rng.normal(0, 0.03) * h,
+                                               w.v_top + rng.normal(0, 0.03) * h,
+                                               w.v_bottom + rng.normal(0, 0.03) * h)
+            win = extract_window(f.bgr, jw, s)
+            if win is not None:
+                feats += [hog.compute(win).ravel(), hog.compute(cv2.flip(win, 1)).ravel()]
+    return feats
+
+
+def overlaps_person(f: Frame, w: PersonWindow) -> bool:
+    x0, y0, x1, y1 = window_rect(w)
+    for p in f.persons:
+        if not p.in_view or p.bbox_width == 0:
+            continue
+        ix = max(0.0, min(x1, p.bbox_x + p.bbox_width) - max(x0, p.bbox_x))
+        iy = max(0.0, min(y1, p.bbox_y + p.bbox_height) - max(y0, p.bbox_y))
+        inter = ix * iy
+        if inter > 0.2 * p.bbox_width * p.bbox_height or inter > 0.2 * (x1 - x0) * (y1 - y0):
+            return True
+    return False
+
+
+def random_windows(f: Frame, n: int, rng) -> list[PersonWindow]:
+    """Person-shaped windows at random floor points in view: standing or seated heights."""
+    t_wc = np.linalg.inv(f.t_cw)
+    out = []
+    for _ in range(n * 4):
+        if len(out) == n:
+            break
+        r, b = rng.uniform(0.8, 6.0), rng.uniform(-0.5, 0.5)
+        cam_fwd = t_wc[:3, 2] * np.array([1, 1, 0])
+        yaw = math.atan2(cam_fwd[1], cam_fwd[0]) + b
+        g = t_wc[:3, 3] + r * np.array([math.cos(yaw), math.sin(yaw), 0.0])
+        g[2] = 0.0
+        u, vb, zb = project(f.t_cw, g)
+        _, vt, zt = project(f.t_cw, (g[0], g[1], rng.uniform(1.0, 1.95)))
+        w = PersonWindow(u, vt, vb)
+        if zb > 0.5 and zt > 0.5 and -40 < u < 680 and vb - vt > 24 and not overlaps_person(f, w):
+            out.append(w)
+    return out
+
+
+def negatives(frames, per_frame: int, rng, hog) -> list[np.ndarray]:
+    feats = []
+    for f in frames:
+        for w in random_windows(f, per_frame, rng):
+            win = extract_window(f.bgr, w)
+            if win is not None:
+                feats.append(hog.compute(win).ravel())
+    return feats
+
+
+def mine_hard(frames, w, b, args, rng, hog) -> list[np.ndarray]:
+    scored = []
+    for f in tqdm(frames, desc="mining", unit="frame"):
+        for pw in random_windows(f, args.mine_per_frame, rng):
+            win = extract_window(f.bgr, pw)
+            if win is not None:
+                x = hog.compute(win).ravel()
+                s = float(x @ w + b)
+                if s > -1.0:  # inside the margin or misclassified
+                    scored.append((s, len(scored), x))
+    scored.sort(key=lambda t: (-t[0], t[1]))
+    return [x for _, _, x in scored[: args.max_hard]]
+
+
+def accuracy(x, y, w, b) -> str:
+    pred = np.where(x @ w + b > 0, 1, -1)
+    pos, neg = y > 0, y < 0
+    return (f"acc {np.mean(pred == y):.4f} (pos recall {np.mean(pred[pos] == 1):.4f}, "
+            f"neg {np.mean(pred[neg] == -1):.4f}; {pos.sum()} pos / {neg.sum()} neg)")
+
+
+def dataset(frames_by_name, names, args, rng, hog):
+    pos, neg, frames = [], [], []
+    for name in names:
+        fr = frames_by_name[name]
+        frames += fr
+        for f in fr:
+            pos += positives(f, args, rng, hog)
+        neg += negatives(fr, args.neg_per_frame, rng, hog)
+    x = np.array(pos + neg, np.float64)
+    y = np.concatenate([np.ones(len(pos)), -np.ones(len(neg))])
+    return x, y, frames
+
+
+def save(path: Path, w, b, notes: str):
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fs = cv2.FileStorage(str(path), cv2.FILE_STORAGE_WRITE)
+    fs.write("window_width", WIN[0])
+    fs.write("window_height", WIN[1])
+    fs.write("notes", notes)
+    fs.write("detector", np.concatenate([w, [b]]).astype(np.float32).reshape(1, -1))
+    fs.release()
+
+
+def main(argv=None):
+    from pdt_synth import scenarios
+
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0],
+                                 formatter_class=argparse.RawDescriptionHelpFormatter,
+                                 epilog=__doc__.split("\n", 2)[2])
+    ap.add_argument("--bags", default=str(ROOT / "out" / "hog_train_bags"))
+    ap.add_argument("--generate", action="store_true")
+    ap.add_argument("--rate", type=float, default=2.0)
+    ap.add_argument("--scenarios", default=",".join(scenarios.LIBRARY))
+    ap.add_argument("--val-scenarios", default="three_people,lighting_change")
+    ap.add_argument("--min-visible", type=float, default=0.3)
+    ap.add_argument("--jitter", type=int, default=2)
+    ap.add_argument("--neg-per-frame", type=int, default=6)
+    ap.add_argument("--mine-per-frame", type=int, default=40)
+    ap.add_argument("--max-hard", type=int, default=6000)
+    ap.add_argument("--lam", type=float, default=1e-3)
+    ap.add_argument("--prior", choices=("none", "default"), default="default")
+    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--out", default=str(ROOT / "models" / "hog_svm_pdt.yml"))
+    args = ap.parse_args(argv)
+
+    names = [n for n in args.scenarios.split(",") if n]
+    val = [n for n in args.val_scenarios.split(",") if n in names]
+    train = [n for n in names if n not in val]
+    bags = ensure_bags(args, names)
+    frames_by_name = {n: read_frames(p) for n, p in tqdm(list(zip(names, bags, strict=True)),
+                                                        desc="reading bags", unit="bag")}
+    rng = np.random.default_rng(args.seed)
+    hog = make_hog()
+    x, y, train_frames = dataset(frames_by_name, train, args, rng, hog)
+    xv, yv, _ = dataset(frames_by_name, val, args, rng, hog)
+    print(f"train: {len(train_frames)} frames of {len(train)} scenarios, "
+          f"{int((y > 0).sum())} positives, {int((y < 0).sum())} negatives", flush=True)
+    prior = (np.array(cv2.HOGDescriptor_getDefaultPeopleDetector(), np.float64).ravel()
+             if args.prior == "default" else None)
+    if prior is not None:
+        print(f"prior    train {accuracy(x, y, prior[:-1], prior[-1])}\n"
+              f"         val   {accuracy(xv, yv, prior[:-1], prior[-1])}")
+    w, b = train_linear_svm(x, y, args.lam, prior=prior)
+    print(f"round 0  train {accuracy(x, y, w, b)}\n         val   {accuracy(xv, yv, w, b)}")
+    hard = mine_hard(train_frames, w, b, args, rng, hog)
+    if hard:
+        x = np.vstack([x, np.array(hard, np.float64)])
+        y = np.concatenate([y, -np.ones(len(hard))])
+        w, b = train_linear_svm(x, y, args.lam, prior=prior)
+    print(f"round 1  +{len(hard)} hard negatives")
+    print(f"         train {accuracy(x, y, w, b)}\n         val   {accuracy(xv, yv, w, b)}")
+    notes = (f"train_hog_svm.py seed={args.seed} lam={args.lam} prior={args.prior} "
+             f"train={','.join(train)} val={','.join(val)} hard={len(hard)}; "
+             "score = w.x + b (OpenCV HOG detector)")
+    save(Path(args.out), w, b, notes)
+    print(f"wrote {args.out}")
+
+
+if __name__ == "__main__":
+    main()

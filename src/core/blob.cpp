@@ -1,0 +1,94 @@
+#include "pdt/core/blob.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace pdt {
+
+namespace {
+
+// q-th quantile (0..1) by partial sort; `v` is reordered.
+float quantile(std::vector<float>& v, float q) {
+  const size_t k = std::min(v.size() - 1, static_cast<size_t>(q * (v.size() - 1) + 0.5f));
+  std::nth_element(v.begin(), v.begin() + k, v.end());
+  return v[k];
+}
+
+struct Accumulator {
+  int umin = std::numeric_limits<int>::max(), umax = -1, vmin = std::numeric_limits<int>::max(),
+      vmax = -1;
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  double area = 0.0;
+  float zmin = std::numeric_limits<float>::max(), zmax = 0.0f;
+  std::vector<float> up, across;
+};
+
+}  // namespace
+
+BlobAxes blobAxes(const FloorEstimate& floor) {
+  BlobAxes a;
+  if (!floor.valid()) return a;
+  a.has_floor = true;
+  a.up = floor.plane.normal;
+  a.offset = floor.plane.offset;
+  const Eigen::Vector3f x(1.0f, 0.0f, 0.0f);
+  a.across = (x - x.dot(a.up) * a.up).normalized();
+  return a;
+}
+
+std::vector<Blob> extractBlobs(const SegmentationResult& seg) {
+  std::vector<Accumulator> acc(static_cast<size_t>(seg.num_regions) + 1);
+  const BlobAxes ax = blobAxes(seg.floor);
+  const int s = seg.downsample;
+  const double px_area = static_cast<double>(s) * s / (seg.intrinsics.fx * seg.intrinsics.fy);
+  for (int r = 0; r < seg.labels.rows; ++r) {
+    const int* l = seg.labels.ptr<int>(r);
+    const cv::Vec3f* row = seg.points.ptr<cv::Vec3f>(r);
+    for (int c = 0; c < seg.labels.cols; ++c) {
+      if (l[c] <= 0 || l[c] > seg.num_regions) continue;
+      Accumulator& a = acc[l[c]];
+      const Eigen::Vector3f p(row[c][0], row[c][1], row[c][2]);
+      a.umin = std::min(a.umin, c);
+      a.umax = std::max(a.umax, c);
+      a.vmin = std::min(a.vmin, r);
+      a.vmax = std::max(a.vmax, r);
+      a.sum += p.cast<double>();
+      a.area += px_area * p.z() * p.z();
+      a.zmin = std::min(a.zmin, p.z());
+      a.zmax = std::max(a.zmax, p.z());
+      a.up.push_back(ax.up.dot(p) + ax.offset);
+      a.across.push_back(ax.across.dot(p));
+    }
+  }
+  std::vector<Blob> blobs;
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  for (int k = 1; k <= seg.num_regions; ++k) {
+    Accumulator& a = acc[k];
+    if (a.up.empty()) continue;
+    Blob b;
+    b.id = static_cast<uint32_t>(blobs.size());
+    b.label = k;
+    const int x0 = a.umin * s, y0 = a.vmin * s;
+    const int x1 = std::min(seg.full_size.width, (a.umax + 1) * s);
+    const int y1 = std::min(seg.full_size.height, (a.vmax + 1) * s);
+    b.bbox = cv::Rect(x0, y0, x1 - x0, y1 - y0);
+    b.centroid = (a.sum / static_cast<double>(a.up.size())).cast<float>();
+    // 1 % trimmed on each side: robust to the few flying pixels the region growing lets
+    // through, and within 2 % of the true extent of a uniformly covered surface.
+    b.width = quantile(a.across, 0.99f) - quantile(a.across, 0.01f);
+    const float lo = quantile(a.up, 0.01f), hi = quantile(a.up, 0.99f);
+    b.height = hi - lo;
+    // The head is a small share of a body's pixels: trim the top less.
+    b.top_height = ax.has_floor ? quantile(a.up, 0.998f) : nan;
+    b.bottom_height = ax.has_floor ? lo : nan;
+    b.depth_min = a.zmin;
+    b.depth_max = a.zmax;
+    b.point_count = static_cast<uint32_t>(a.up.size() * s * s);
+    b.area = static_cast<float>(a.area);
+    blobs.push_back(b);
+  }
+  return blobs;
+}
+
+}  // namespace pdt

@@ -1,0 +1,146 @@
+#include "pdt/core/blob_filter.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace pdt {
+
+const char* toString(BlobRejection reason) {
+  switch (reason) {
+    case BlobRejection::kNone: return "accepted";
+    case BlobRejection::kTooFar: return "too far";
+    case BlobRejection::kTooSmall: return "too small";
+    case BlobRejection::kTooShort: return "too short";
+    case BlobRejection::kTooNarrow: return "too narrow";
+    case BlobRejection::kTopTooLow: return "top too low";
+    case BlobRejection::kTopTooHigh: return "top too high";
+    case BlobRejection::kTooTall: return "too tall";
+    case BlobRejection::kTooWide: return "too wide";
+    case BlobRejection::kTooFlat: return "too flat";
+  }
+  return "unknown";
+}
+
+BlobRejection checkBlob(const Blob& b, const BlobFilterParams& p) {
+  if (b.centroid.z() > p.max_distance) return BlobRejection::kTooFar;
+  if (b.area < p.min_area) return BlobRejection::kTooSmall;
+  if (b.height < p.min_height) return BlobRejection::kTooShort;
+  if (b.width < p.min_width) return BlobRejection::kTooNarrow;
+  if (!std::isnan(b.top_height)) {
+    if (b.top_height < p.min_top_height) return BlobRejection::kTopTooLow;
+    if (b.top_height > p.max_top_height) return BlobRejection::kTopTooHigh;
+  }
+  if (b.height > p.max_height) return BlobRejection::kTooTall;
+  if (b.width > p.max_width) return BlobRejection::kTooWide;
+  if (b.height < p.min_aspect * b.width) return BlobRejection::kTooFlat;
+  return BlobRejection::kNone;
+}
+
+int splitBlob(SegmentationResult& seg, const Blob& blob, const BlobFilterParams& p) {
+  const BlobAxes ax = blobAxes(seg.floor);
+  const int s = seg.downsample;
+  const cv::Rect roi(blob.bbox.x / s, blob.bbox.y / s, (blob.bbox.width + s - 1) / s,
+                     (blob.bbox.height + s - 1) / s);
+  const cv::Rect inside = roi & cv::Rect(0, 0, seg.labels.cols, seg.labels.rows);
+  float amin = std::numeric_limits<float>::max(), amax = -amin;
+  for (int r = inside.y; r < inside.br().y; ++r) {
+    const int* l = seg.labels.ptr<int>(r);
+    const cv::Vec3f* row = seg.points.ptr<cv::Vec3f>(r);
+    for (int c = inside.x; c < inside.br().x; ++c) {
+      if (l[c] != blob.label) continue;
+      const float a = ax.across.dot(Eigen::Vector3f(row[c][0], row[c][1], row[c][2]));
+      amin = std::min(amin, a);
+      amax = std::max(amax, a);
+    }
+  }
+  if (!(amax > amin)) return 1;
+  const int nb = static_cast<int>((amax - amin) / p.split_bin) + 1;
+  const float none = -std::numeric_limits<float>::infinity();
+  std::vector<float> top(nb, none);
+  const auto binOf = [&](float a) { return std::min(nb - 1, static_cast<int>((a - amin) / p.split_bin)); };
+  for (int r = inside.y; r < inside.br().y; ++r) {
+    const int* l = seg.labels.ptr<int>(r);
+    const cv::Vec3f* row = seg.points.ptr<cv::Vec3f>(r);
+    for (int c = inside.x; c < inside.br().x; ++c) {
+      if (l[c] != blob.label) continue;
+      const Eigen::Vector3f q(row[c][0], row[c][1], row[c][2]);
+      float& t = top[binOf(ax.across.dot(q))];
+      t = std::max(t, ax.up.dot(q) + ax.offset);
+    }
+  }
+  // 3-tap median: one stray pixel must not make a head.
+  std::vector<float> prof(top);
+  for (int b = 1; b + 1 < nb; ++b) {
+    float v[3] = {top[b - 1], top[b], top[b + 1]};
+    std::sort(v, v + 3);
+    prof[b] = v[1];
+  }
+  const int half = std::max(1, static_cast<int>(0.5f * p.split_min_separation / p.split_bin));
+  std::vector<int> peaks;
+  for (int b = 0; b < nb; ++b) {
+    if (prof[b] == none) continue;
+    bool is_max = true;
+    for (int k = std::max(0, b - half); k <= std::min(nb - 1, b + half) && is_max; ++k) {
+      is_max = prof[k] < prof[b] || (prof[k] == prof[b] && k >= b);
+    }
+    if (is_max) peaks.push_back(b);
+  }
+  std::vector<int> cuts;
+  for (bool changed = true; changed && peaks.size() >= 2;) {
+    changed = false;
+    cuts.clear();
+    for (size_t i = 0; i + 1 < peaks.size(); ++i) {
+      const auto lo = std::min_element(prof.begin() + peaks[i], prof.begin() + peaks[i + 1] + 1);
+      const float valley = *lo;
+      if (std::min(prof[peaks[i]], prof[peaks[i + 1]]) - valley < p.split_min_prominence) {
+        peaks.erase(peaks.begin() + (prof[peaks[i]] < prof[peaks[i + 1]] ? i : i + 1));
+        changed = true;
+        break;
+      }
+      cuts.push_back(static_cast<int>(lo - prof.begin()));
+    }
+  }
+  if (peaks.size() < 2) return 1;
+  const int first_new = seg.num_regions + 1;
+  for (int r = inside.y; r < inside.br().y; ++r) {
+    int* l = seg.labels.ptr<int>(r);
+    const cv::Vec3f* row = seg.points.ptr<cv::Vec3f>(r);
+    for (int c = inside.x; c < inside.br().x; ++c) {
+      if (l[c] != blob.label) continue;
+      const int b = binOf(ax.across.dot(Eigen::Vector3f(row[c][0], row[c][1], row[c][2])));
+      const int part = static_cast<int>(std::lower_bound(cuts.begin(), cuts.end(), b) - cuts.begin());
+      if (part > 0) l[c] = first_new + part - 1;
+    }
+  }
+  seg.num_regions += static_cast<int>(cuts.size());
+  return static_cast<int>(cuts.size()) + 1;
+}
+
+BlobFilterResult filterBlobs(SegmentationResult& seg, const BlobFilterParams& params) {
+  BlobFilterResult res;
+  std::vector<Blob> blobs = extractBlobs(seg);
+  for (const Blob& b : blobs) {
+    const BlobRejection why = checkBlob(b, params);
+    const bool may_split = why == BlobRejection::kNone || why == BlobRejection::kTooWide;
+    if (may_split && b.width > params.split_width && b.width <= params.max_group_width &&
+        splitBlob(seg, b, params) > 1) {
+      ++res.split_blobs;
+    }
+  }
+  if (res.split_blobs > 0) blobs = extractBlobs(seg);
+  for (Blob& b : blobs) {
+    const BlobRejection why = checkBlob(b, params);
+    if (why == BlobRejection::kNone) {
+      res.accepted.push_back(b);
+    } else {
+      res.rejected.push_back({b, why});
+    }
+  }
+  uint32_t id = 0;
+  for (Blob& b : res.accepted) b.id = id++;
+  for (RejectedBlob& r : res.rejected) r.blob.id = id++;
+  return res;
+}
+
+}  // namespace pdt

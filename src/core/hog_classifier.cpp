@@ -1,0 +1,131 @@
+#include "pdt/core/hog_classifier.h"
+
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace pdt {
+
+void loadHogModel(const std::string& path, cv::HOGDescriptor& hog) {
+  cv::FileStorage fs;
+  try {
+    fs.open(path, cv::FileStorage::READ);
+  } catch (const cv::Exception& e) {
+    throw std::runtime_error("HOG model '" + path + "' unreadable: " + e.what());
+  }
+  if (!fs.isOpened()) throw std::runtime_error("HOG model '" + path + "' not found");
+  const int w = static_cast<int>(fs["window_width"].real());
+  const int h = static_cast<int>(fs["window_height"].real());
+  cv::Mat detector;
+  fs["detector"] >> detector;
+  if (w <= 0 || h <= 0 || detector.empty()) {
+    throw std::runtime_error("HOG model '" + path +
+                             "' lacks window_width / window_height / detector");
+  }
+  // All parameters are the default people detector's, spelled out as in pdt_hog/window.py
+  // (the short constructor would turn gamma correction off).
+  hog = cv::HOGDescriptor(cv::Size(w, h), cv::Size(16, 16), cv::Size(8, 8), cv::Size(8, 8), 9,
+                          1, -1.0, cv::HOGDescriptor::L2Hys, 0.2, true,
+                          cv::HOGDescriptor::DEFAULT_NLEVELS, false);
+  detector.convertTo(detector, CV_32F);
+  detector = detector.reshape(1, 1);
+  if (detector.cols != static_cast<int>(hog.getDescriptorSize()) + 1) {
+    throw std::runtime_error("HOG model '" + path + "' has " + std::to_string(detector.cols) +
+                             " coefficients; a " + std::to_string(w) + "x" +
+                             std::to_string(h) + " window needs descriptor size + 1 = " +
+                             std::to_string(hog.getDescriptorSize() + 1));
+  }
+  hog.setSVMDetector(std::vector<float>(detector.begin<float>(), detector.end<float>()));
+}
+
+cv::Mat extractWindowRegion(const cv::Mat& image, const PersonWindow& w, float scale,
+                            const cv::Size& win_size, float top_margin, float body_height,
+                            int search_px, cv::Point2f* origin, float* px_per_window_px) {
+  const float body_px = (w.v_bottom - w.v_top) * scale;
+  if (!(body_px > 1.0f) || image.empty()) return {};
+  const float k = body_height / body_px;  // window px per image px
+  const cv::Size out_size(win_size.width + 2 * search_px, win_size.height + 2 * search_px);
+  // Vertical centre kept fixed across scales: head and feet estimates err symmetrically.
+  const float vc = 0.5f * (w.v_top + w.v_bottom);
+  const float ox = w.u - (0.5f * win_size.width + search_px) / k;
+  const float oy = vc - (top_margin + 0.5f * body_height + search_px) / k;
+  if (origin) *origin = {ox, oy};
+  if (px_per_window_px) *px_per_window_px = 1.0f / k;
+
+  const int sx0 = std::max(0, static_cast<int>(std::floor(ox)));
+  const int sy0 = std::max(0, static_cast<int>(std::floor(oy)));
+  const int sx1 = std::min(image.cols, static_cast<int>(std::ceil(ox + out_size.width / k)));
+  const int sy1 = std::min(image.rows, static_cast<int>(std::ceil(oy + out_size.height / k)));
+  if (sx1 <= sx0 || sy1 <= sy0) return {};
+  const auto to_dst = [k](float src, float o, int hi) {
+    return std::clamp(static_cast<int>(std::lround((src - o) * k)), 0, hi);
+  };
+  const int dx0 = to_dst(sx0, ox, out_size.width), dx1 = to_dst(sx1, ox, out_size.width);
+  const int dy0 = to_dst(sy0, oy, out_size.height), dy1 = to_dst(sy1, oy, out_size.height);
+  if (dx1 <= dx0 || dy1 <= dy0) return {};
+  // Anti-aliasing: an integer-factor box average first (OpenCV's fast INTER_AREA path; the
+  // generic non-integer one costs ~10x more), then bilinear to the exact size.
+  cv::Mat src = image(cv::Rect(sx0, sy0, sx1 - sx0, sy1 - sy0));
+  const int n = std::max(1, static_cast<int>(1.0f / k));
+  cv::Mat boxed, resized;
+  if (n >= 2 && src.cols >= n && src.rows >= n) {
+    src = src(cv::Rect(0, 0, src.cols / n * n, src.rows / n * n));
+    cv::resize(src, boxed, cv::Size(src.cols / n, src.rows / n), 0, 0, cv::INTER_AREA);
+    src = boxed;
+  }
+  cv::resize(src, resized, cv::Size(dx1 - dx0, dy1 - dy0), 0, 0, cv::INTER_LINEAR);
+  cv::Mat out;
+  cv::copyMakeBorder(resized, out, dy0, out_size.height - dy1, dx0, out_size.width - dx1,
+                     cv::BORDER_REPLICATE);
+  return out;
+}
+
+HogClassifier::HogClassifier(const HogParams& params) : params_(params) {
+  if (params_.scales.empty()) throw std::invalid_argument("HogParams.scales is empty");
+  if (params_.search_strides < 0) throw std::invalid_argument("HogParams.search_strides < 0");
+  if (params_.model == HogModel::kFile) {
+    loadHogModel(params_.model_path, hog_);
+  } else {
+    hog_.setSVMDetector(cv::HOGDescriptor::getDefaultPeopleDetector());
+  }
+}
+
+std::optional<HogHit> HogClassifier::classify(const cv::Mat& bgr, const PersonWindow& w) const {
+  const cv::Size stride = hog_.blockStride;
+  const int search_px = params_.search_strides * stride.width;
+  std::optional<HogHit> best;
+  std::vector<cv::Point> locations;
+  std::vector<double> weights;
+  for (const float scale : params_.scales) {
+    cv::Point2f origin;
+    float px = 1.0f;
+    const cv::Mat region = extractWindowRegion(bgr, w, scale, hog_.winSize, params_.top_margin,
+                                               params_.body_height, search_px, &origin, &px);
+    if (region.empty()) continue;
+    // All windows scored (threshold below any margin) so the caller sees the best one.
+    hog_.detect(region, locations, weights, -std::numeric_limits<double>::max(), stride,
+                cv::Size(0, 0));
+    for (size_t i = 0; i < locations.size() && i < weights.size(); ++i) {
+      if (best && weights[i] <= best->score) continue;
+      HogHit hit;
+      hit.score = weights[i];
+      hit.rect = cv::Rect(cv::Point(static_cast<int>(origin.x + locations[i].x * px),
+                                    static_cast<int>(origin.y +
+                                                     (locations[i].y + params_.top_margin) * px)),
+                          cv::Size(static_cast<int>(hog_.winSize.width * px),
+                                   static_cast<int>(params_.body_height * px))) &
+                 cv::Rect(0, 0, bgr.cols, bgr.rows);
+      best = hit;
+    }
+    // Scales are tried in order (expected size first): once one window is a person, the
+    // other scales would only refine the score, and HOG is the detector's largest cost.
+    if (params_.stop_at_first_hit && best && best->score > params_.hit_threshold) break;
+  }
+  if (best) best->person = best->score > params_.hit_threshold;
+  return best;
+}
+
+}  // namespace pdt

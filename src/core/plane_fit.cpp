@@ -1,0 +1,209 @@
+#include "pdt/core/plane_fit.h"
+
+#include <Eigen/Eigenvalues>
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+namespace pdt {
+
+namespace {
+
+constexpr float kDegToRad = 3.14159265f / 180.0f;
+
+// Orients the plane so that the camera (origin) is on its positive side.
+FloorPlane orientTowardsCamera(const Eigen::Vector3f& n, const Eigen::Vector3f& p0) {
+  FloorPlane pl;
+  pl.normal = n;
+  pl.offset = -n.dot(p0);
+  if (pl.offset < 0.0f) {
+    pl.normal = -pl.normal;
+    pl.offset = -pl.offset;
+  }
+  return pl;
+}
+
+// Least-squares plane (smallest principal axis of the inliers' covariance).
+std::optional<FloorPlane> refit(const std::vector<Eigen::Vector3f>& pts, const FloorPlane& pl,
+                                const PlaneRansacParams& rp) {
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d sq = Eigen::Matrix3d::Zero();
+  int n = 0;
+  for (const auto& p : pts) {
+    if (!planeInlier(pl, p, rp)) continue;
+    const Eigen::Vector3d q = p.cast<double>();
+    sum += q;
+    sq += q * q.transpose();
+    ++n;
+  }
+  if (n < 3) return std::nullopt;
+  const Eigen::Vector3d mean = sum / n;
+  const Eigen::Matrix3d cov = sq / n - mean * mean.transpose();
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(cov);
+  return orientTowardsCamera(es.eigenvectors().col(0).cast<float>(), mean.cast<float>());
+}
+
+int countInliers(const std::vector<Eigen::Vector3f>& pts, const FloorPlane& pl,
+                 const PlaneRansacParams& rp) {
+  int n = 0;
+  for (const auto& p : pts) n += planeInlier(pl, p, rp) ? 1 : 0;
+  return n;
+}
+
+std::vector<Eigen::Vector3f> gridSamples(const cv::Mat& points, const cv::Mat* mask,
+                                         int row_begin, int step, float max_depth) {
+  std::vector<Eigen::Vector3f> out;
+  for (int r = row_begin; r < points.rows; r += step) {
+    const cv::Vec3f* row = points.ptr<cv::Vec3f>(r);
+    const uchar* m = mask ? mask->ptr<uchar>(r) : nullptr;
+    for (int c = 0; c < points.cols; c += step) {
+      const float z = row[c][2];
+      if (!(z > 0.0f && z < max_depth) || (m && !m[c])) continue;
+      out.emplace_back(row[c][0], row[c][1], z);
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+std::optional<PlaneFit> fitPlaneRansac(const std::vector<Eigen::Vector3f>& pts,
+                                       const PlaneRansacParams& params, const PlaneAccept& accept,
+                                       uint32_t seed) {
+  if (pts.size() < 3) return std::nullopt;
+  std::vector<Eigen::Vector3f> subset;
+  const size_t stride = std::max<size_t>(1, pts.size() / std::max(1, params.score_subset));
+  for (size_t i = 0; i < pts.size(); i += stride) subset.push_back(pts[i]);
+
+  std::mt19937 rng(seed);
+  std::uniform_int_distribution<size_t> pick(0, pts.size() - 1);
+  std::optional<FloorPlane> best;
+  int best_score = 0;
+  for (int it = 0; it < params.iterations; ++it) {
+    const Eigen::Vector3f& a = pts[pick(rng)];
+    const Eigen::Vector3f n = (pts[pick(rng)] - a).cross(pts[pick(rng)] - a);
+    if (n.norm() < 1e-6f) continue;
+    const FloorPlane pl = orientTowardsCamera(n.normalized(), a);
+    if (!accept(pl)) continue;
+    const int score = countInliers(subset, pl, params);
+    if (score > best_score) {
+      best_score = score;
+      best = pl;
+    }
+  }
+  if (!best) return std::nullopt;
+  std::optional<FloorPlane> refined = refit(pts, *best, params);
+  if (!refined || !accept(*refined)) refined = best;
+  return PlaneFit{*refined, countInliers(pts, *refined, params)};
+}
+
+FloorEstimate estimateFloor(const cv::Mat& points, const FloorParams& params,
+                            const std::optional<FloorPlane>& mounting) {
+  FloorEstimate est;
+  if (mounting) {
+    est.source = FloorSource::kMounting;
+    est.plane = *mounting;
+  }
+  if (!params.estimate) return est;
+  const int row_begin = static_cast<int>(points.rows * (1.0f - params.lower_fraction));
+  const std::vector<Eigen::Vector3f> pts = gridSamples(
+      points, nullptr, std::max(0, row_begin), std::max(1, params.grid_step),
+      params.max_candidate_depth);
+  PlaneAccept accept;
+  if (mounting) {
+    const float cos_max = std::cos(params.prior_max_angle_deg * kDegToRad);
+    accept = [cos_max, &params, &mounting](const FloorPlane& pl) {
+      return pl.normal.dot(mounting->normal) > cos_max &&
+             std::abs(pl.offset - mounting->offset) < params.prior_max_offset;
+    };
+  } else {
+    const float cos_max = std::cos(params.max_tilt_deg * kDegToRad);
+    accept = [cos_max, &params](const FloorPlane& pl) {
+      return -pl.normal.y() > cos_max && pl.offset > params.min_camera_height &&
+             pl.offset < params.max_camera_height;
+    };
+  }
+  const std::optional<PlaneFit> fit = fitPlaneRansac(pts, params.ransac, accept, 0x5eed);
+  if (fit && fit->inliers >= params.min_inliers) {
+    est.source = mounting ? FloorSource::kMountingRefined : FloorSource::kEstimated;
+    est.plane = fit->plane;
+    est.inliers = fit->inliers;
+  }
+  return est;
+}
+
+int findWalls(const cv::Mat& points, const cv::Mat& candidates, const Eigen::Vector3f& up,
+              float pixel_area, const WallParams& params, cv::Mat& wall_mask) {
+  wall_mask.create(points.size(), CV_8UC1);
+  wall_mask.setTo(0);
+  if (!params.enabled) return 0;
+  std::vector<Eigen::Vector3f> pts =
+      gridSamples(points, &candidates, 0, std::max(1, params.grid_step), 1e9f);
+  const float sin_max = std::sin(params.max_normal_tilt_deg * kDegToRad);
+  const PlaneAccept vertical = [&](const FloorPlane& pl) {
+    return std::abs(pl.normal.dot(up)) < sin_max;
+  };
+  cv::Mat inl(points.size(), CV_8UC1), cc;
+  int total = 0;
+  for (int w = 0; w < params.max_walls && static_cast<int>(pts.size()) >= params.min_inliers;
+       ++w) {
+    const std::optional<PlaneFit> fit = fitPlaneRansac(pts, params.ransac, vertical, 0xa11 + w);
+    if (!fit || fit->inliers < params.min_inliers) break;
+    const FloorPlane& pl = fit->plane;
+    inl.setTo(0);
+    for (int r = 0; r < points.rows; ++r) {
+      const cv::Vec3f* row = points.ptr<cv::Vec3f>(r);
+      const uchar* cand = candidates.ptr<uchar>(r);
+      uchar* o = inl.ptr<uchar>(r);
+      for (int c = 0; c < points.cols; ++c) {
+        const Eigen::Vector3f p(row[c][0], row[c][1], row[c][2]);
+        if (cand[c] && p.z() > 0.0f && planeInlier(pl, p, params.ransac)) o[c] = 255;
+      }
+    }
+    // Only large connected pieces of the plane are wall: people at a common depth can share
+    // a plane's inlier band, but only as scattered strips.
+    const int n = cv::connectedComponents(inl, cc, 8, CV_32S);
+    const Eigen::Vector3f along = pl.normal.cross(up).normalized();
+    std::vector<float> area(n, 0.0f), lo_h(n, 1e9f), hi_h(n, -1e9f), lo_v(n, 1e9f),
+        hi_v(n, -1e9f);
+    for (int r = 0; r < points.rows; ++r) {
+      const cv::Vec3f* row = points.ptr<cv::Vec3f>(r);
+      const int* l = cc.ptr<int>(r);
+      for (int c = 0; c < points.cols; ++c) {
+        if (!l[c]) continue;
+        const Eigen::Vector3f p(row[c][0], row[c][1], row[c][2]);
+        const float cos_inc = std::max(0.2f, std::abs(pl.normal.dot(p.normalized())));
+        area[l[c]] += pixel_area * p.z() * p.z() / cos_inc;
+        const float h = along.dot(p), v = up.dot(p);
+        lo_h[l[c]] = std::min(lo_h[l[c]], h);
+        hi_h[l[c]] = std::max(hi_h[l[c]], h);
+        lo_v[l[c]] = std::min(lo_v[l[c]], v);
+        hi_v[l[c]] = std::max(hi_v[l[c]], v);
+      }
+    }
+    std::vector<uchar> is_wall(n, 0);
+    for (int k = 1; k < n; ++k) {
+      is_wall[k] = area[k] >= params.min_area || hi_h[k] - lo_h[k] >= params.min_width ||
+                   hi_v[k] - lo_v[k] >= params.min_height;
+    }
+    for (int r = 0; r < points.rows; ++r) {
+      const int* l = cc.ptr<int>(r);
+      uchar* o = wall_mask.ptr<uchar>(r);
+      for (int c = 0; c < points.cols; ++c) {
+        if (l[c] && is_wall[l[c]] && !o[c]) {
+          o[c] = 255;
+          ++total;
+        }
+      }
+    }
+    // Drop this plane's samples either way, so the next round looks for another plane.
+    pts.erase(std::remove_if(pts.begin(), pts.end(),
+                             [&](const Eigen::Vector3f& p) { return planeInlier(pl, p, params.ransac); }),
+              pts.end());
+  }
+  return total;
+}
+
+}  // namespace pdt

@@ -1,0 +1,193 @@
+// Robust (our) depth segmentation, and the steps both modes share.
+//
+// Robust mode, in order, on the stride-subsampled cloud:
+//  1. Floor: the mounting's plane, refined by a constrained RANSAC when it is given, else a
+//     RANSAC plane on the lower image rows whose normal is near camera -y and which lies
+//     0.2-2.5 m below the camera. Pixels within floor_margin + 2 sigma_z(d) of it are cut,
+//     which also detaches the feet of people from the floor.
+//  2. Walls: up to four vertical RANSAC planes; only connected inlier pieces larger than
+//     any group of people (area / width / height limits in WallParams) are cut. A person
+//     touching a wall keeps everything more than ~3 cm + 2 sigma_z in front of it, i.e.
+//     the body, since a torso is 20-30 cm deep.
+//  3. Region growing (union-find over 4-neighbours): two neighbours join only if their depth
+//     difference is within edge_k * sigma_z(d) + edge_c. People side by side 20-30 cm apart
+//     in depth differ by far more than that (3 sigma = 4 cm at 3 m) and split there.
+#include "pdt/core/segmentation.h"
+
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <stdexcept>
+#include <vector>
+
+namespace pdt {
+
+namespace {
+
+void validate(const cv::Mat& depth, const SegmentationParams& p) {
+  if (depth.empty()) throw std::invalid_argument("segmentDepth: empty depth image");
+  if (depth.type() != CV_32FC1) {
+    throw std::invalid_argument("segmentDepth: depth must be CV_32FC1 metres");
+  }
+  if (p.downsample < 1 || p.downsample > 16) {
+    throw std::invalid_argument("segmentDepth: downsample must be in [1, 16]");
+  }
+}
+
+void buildPoints(const cv::Mat& depth, const CameraIntrinsics& K, int s, cv::Mat& points) {
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  points.create((depth.rows + s - 1) / s, (depth.cols + s - 1) / s, CV_32FC3);
+  for (int r = 0; r < points.rows; ++r) {
+    const float* d = depth.ptr<float>(r * s);
+    cv::Vec3f* o = points.ptr<cv::Vec3f>(r);
+    const float y_per_z = (r * s - K.cy) / K.fy;
+    for (int c = 0; c < points.cols; ++c) {
+      const float z = d[c * s];
+      if (std::isfinite(z) && z > 0.0f) {
+        o[c] = cv::Vec3f((c * s - K.cx) / K.fx * z, y_per_z * z, z);
+      } else {
+        o[c] = cv::Vec3f(nan, nan, nan);
+      }
+    }
+  }
+}
+
+int findRoot(std::vector<int>& parent, int i) {
+  while (parent[i] != i) {
+    parent[i] = parent[parent[i]];
+    i = parent[i];
+  }
+  return i;
+}
+
+void unite(std::vector<int>& parent, int a, int b) {
+  a = findRoot(parent, a);
+  b = findRoot(parent, b);
+  if (a != b) parent[std::max(a, b)] = std::min(a, b);
+}
+
+void segmentRobust(const SegmentationParams& params, SegmentationResult& out) {
+  const RobustSegmentationParams& rp = params.robust;
+  const cv::Mat& pts = out.points;
+  cv::Mat keep(pts.size(), CV_8UC1);
+  out.floor_pixels = 0;
+  for (int r = 0; r < pts.rows; ++r) {
+    const cv::Vec3f* row = pts.ptr<cv::Vec3f>(r);
+    uchar* k = keep.ptr<uchar>(r);
+    for (int c = 0; c < pts.cols; ++c) {
+      const Eigen::Vector3f p(row[c][0], row[c][1], row[c][2]);
+      k[c] = p.z() > 0.0f && p.z() < rp.max_depth;
+      if (k[c] && out.floor.valid() &&
+          out.floor.plane.height(p) < rp.floor_margin + rp.floor_sigmas * depthSigma(p.z())) {
+        k[c] = 0;
+        ++out.floor_pixels;
+      }
+    }
+  }
+  const Eigen::Vector3f up = out.floor.valid() ? out.floor.plane.normal
+                                               : Eigen::Vector3f(0.0f, -1.0f, 0.0f);
+  const float s = static_cast<float>(out.downsample);
+  cv::Mat wall;
+  out.wall_pixels = findWalls(pts, keep, up, s * s / (out.intrinsics.fx * out.intrinsics.fy),
+                              rp.walls, wall);
+  keep.setTo(0, wall);
+
+  const int rows = pts.rows, cols = pts.cols;
+  std::vector<int> parent(static_cast<size_t>(rows) * cols);
+  std::iota(parent.begin(), parent.end(), 0);
+  const auto close = [&](float za, float zb) {
+    const float zm = 0.5f * (za + zb);
+    return std::abs(za - zb) <= rp.edge_k * depthSigma(zm) + rp.edge_c;
+  };
+  for (int r = 0; r < rows; ++r) {
+    const cv::Vec3f* row = pts.ptr<cv::Vec3f>(r);
+    const cv::Vec3f* above = r > 0 ? pts.ptr<cv::Vec3f>(r - 1) : nullptr;
+    const uchar* k = keep.ptr<uchar>(r);
+    const uchar* ka = r > 0 ? keep.ptr<uchar>(r - 1) : nullptr;
+    for (int c = 0; c < cols; ++c) {
+      if (!k[c]) continue;
+      const int i = r * cols + c;
+      if (c > 0 && k[c - 1] && close(row[c][2], row[c - 1][2])) unite(parent, i, i - 1);
+      if (above && ka[c] && close(row[c][2], above[c][2])) unite(parent, i, i - cols);
+    }
+  }
+  out.labels.create(pts.size(), CV_32SC1);
+  for (int r = 0; r < rows; ++r) {
+    const uchar* k = keep.ptr<uchar>(r);
+    int* l = out.labels.ptr<int>(r);
+    // Roots are the smallest index of their set, so label = root + 1 is unique per region.
+    for (int c = 0; c < cols; ++c) l[c] = k[c] ? findRoot(parent, r * cols + c) + 1 : 0;
+  }
+  out.num_regions = compactLabels(out.labels, rows * cols, params.min_region_pixels);
+}
+
+}  // namespace
+
+int compactLabels(cv::Mat& labels, int max_label, int min_pixels) {
+  std::vector<int> count(static_cast<size_t>(max_label) + 1, 0);
+  for (int r = 0; r < labels.rows; ++r) {
+    const int* l = labels.ptr<int>(r);
+    for (int c = 0; c < labels.cols; ++c) ++count[l[c]];
+  }
+  std::vector<int> big;
+  for (int k = 1; k <= max_label; ++k) {
+    if (count[k] >= min_pixels) big.push_back(k);
+  }
+  std::stable_sort(big.begin(), big.end(), [&](int a, int b) { return count[a] > count[b]; });
+  std::vector<int> remap(count.size(), 0);
+  for (size_t i = 0; i < big.size(); ++i) remap[big[i]] = static_cast<int>(i) + 1;
+  for (int r = 0; r < labels.rows; ++r) {
+    int* l = labels.ptr<int>(r);
+    for (int c = 0; c < labels.cols; ++c) l[c] = remap[l[c]];
+  }
+  return static_cast<int>(big.size());
+}
+
+void segmentDepth(const cv::Mat& depth, const CameraIntrinsics& intrinsics,
+                  const SegmentationParams& params,
+                  const std::optional<Eigen::Isometry3f>& T_base_camera, SegmentationResult& out) {
+  validate(depth, params);
+  out.downsample = params.downsample;
+  out.full_size = depth.size();
+  out.intrinsics = intrinsics;
+  buildPoints(depth, intrinsics, params.downsample, out.points);
+  std::optional<FloorPlane> mounting;
+  if (T_base_camera) mounting = floorFromMounting(*T_base_camera);
+  out.floor = estimateFloor(out.points, params.floor, mounting);
+  out.floor_pixels = 0;
+  out.wall_pixels = 0;
+  if (params.mode == SegmentationMode::kPaper) {
+    segmentPaper(params, out);
+  } else {
+    segmentRobust(params, out);
+  }
+}
+
+void restoreSegmentation(const cv::Mat& depth, const cv::Mat& labels,
+                         const CameraIntrinsics& intrinsics, int downsample,
+                         const FloorEstimate& floor, SegmentationResult& out) {
+  SegmentationParams params;
+  params.downsample = downsample;
+  validate(depth, params);
+  const cv::Size working((depth.cols + downsample - 1) / downsample,
+                         (depth.rows + downsample - 1) / downsample);
+  if (labels.type() != CV_32SC1 || labels.size() != working) {
+    throw std::invalid_argument("restoreSegmentation: labels are not CV_32SC1 at the working size");
+  }
+  out.downsample = downsample;
+  out.full_size = depth.size();
+  out.intrinsics = intrinsics;
+  buildPoints(depth, intrinsics, downsample, out.points);
+  labels.copyTo(out.labels);
+  double max_label = 0.0;
+  cv::minMaxLoc(labels, nullptr, &max_label);
+  out.num_regions = static_cast<int>(max_label);
+  out.floor = floor;
+  out.floor_pixels = 0;
+  out.wall_pixels = 0;
+}
+
+}  // namespace pdt

@@ -1,0 +1,100 @@
+// pdt/BlobFilter: keeps the blobs whose metric size and height fit a person (standing,
+// seated or partly hidden), splits side-by-side groups, and publishes the rejected blobs
+// with their reason so the detector's Haar fallback can revisit them.
+#include <message_filters/subscriber.h>
+#include <message_filters/synchronizer.h>
+#include <message_filters/sync_policies/exact_time.h>
+#include <nodelet/nodelet.h>
+#include <pdt/DepthBlobArray.h>
+#include <pluginlib/class_list_macros.hpp>
+#include <ros/ros.h>
+#include <sensor_msgs/Image.h>
+
+#include <cv_bridge/cv_bridge.h>
+
+#include <exception>
+#include <memory>
+
+#include "camera_context.h"
+#include "param_loading.h"
+#include "pdt/core/blob_filter.h"
+#include "pdt/core/depth_image.h"
+#include "ros_conversions.h"
+
+namespace pdt {
+
+class BlobFilterNodelet : public nodelet::Nodelet {
+  using Policy = message_filters::sync_policies::ExactTime<sensor_msgs::Image, sensor_msgs::Image,
+                                                           DepthBlobArray>;
+
+ private:
+  void onInit() override {
+    ros::NodeHandle& nh = getNodeHandle();
+    ros::NodeHandle& pnh = getPrivateNodeHandle();
+    params_ = loadBlobFilterParams(pnh);
+    camera_.init(nh, pnh, getName());
+    accepted_pub_ = nh.advertise<DepthBlobArray>("blobs_accepted", 5);
+    rejected_pub_ = nh.advertise<DepthBlobArray>("blobs_rejected", 5);
+    depth_sub_.subscribe(nh, "depth", 5);
+    labels_sub_.subscribe(nh, "labels", 5);
+    blobs_sub_.subscribe(nh, "blobs", 5);
+    sync_ = std::make_unique<message_filters::Synchronizer<Policy>>(Policy(10), depth_sub_,
+                                                                    labels_sub_, blobs_sub_);
+    sync_->registerCallback(&BlobFilterNodelet::onFrame, this);
+  }
+
+  void onFrame(const sensor_msgs::ImageConstPtr& depth, const sensor_msgs::ImageConstPtr& labels,
+               const DepthBlobArrayConstPtr& blobs) {
+    try {
+      process(depth, labels, blobs);
+    } catch (const std::exception& e) {
+      NODELET_ERROR_THROTTLE(5.0, "frame on %s skipped: %s", blobs_sub_.getTopic().c_str(),
+                             e.what());
+    }
+  }
+
+  void process(const sensor_msgs::ImageConstPtr& depth, const sensor_msgs::ImageConstPtr& labels,
+               const DepthBlobArrayConstPtr& blobs) {
+    const auto encoding = depthEncodingFromString(depth->encoding);
+    if (!encoding || labels->encoding != "32SC1") {
+      NODELET_ERROR_THROTTLE(5.0, "encodings depth '%s' (%s) / labels '%s' (%s): expected a depth "
+                             "encoding and 32SC1. Frame skipped.", depth->encoding.c_str(),
+                             depth_sub_.getTopic().c_str(), labels->encoding.c_str(),
+                             labels_sub_.getTopic().c_str());
+      return;
+    }
+    toMetricDepth(cv_bridge::toCvShare(depth)->image, *encoding, DepthRange{}, metric_);
+    restoreSegmentation(metric_, cv_bridge::toCvShare(labels)->image,
+                        camera_.intrinsics(depth->width, depth->height),
+                        static_cast<int>(blobs->downsample), floorFromMsg(*blobs), seg_);
+    const BlobFilterResult result = filterBlobs(seg_, params_);
+
+    auto accepted = boost::make_shared<DepthBlobArray>();
+    auto rejected = boost::make_shared<DepthBlobArray>();
+    for (auto* out : {accepted.get(), rejected.get()}) {
+      out->header = blobs->header;
+      out->downsample = blobs->downsample;
+      out->floor_source = blobs->floor_source;
+      out->floor_plane = blobs->floor_plane;
+    }
+    for (const Blob& b : result.accepted) accepted->blobs.push_back(blobToMsg(b, BlobRejection::kNone));
+    for (const RejectedBlob& r : result.rejected) rejected->blobs.push_back(blobToMsg(r.blob, r.reason));
+    accepted_pub_.publish(accepted);
+    rejected_pub_.publish(rejected);
+  }
+
+  BlobFilterParams params_;
+  CameraContext camera_;
+  cv::Mat metric_;
+  SegmentationResult seg_;
+  message_filters::Subscriber<sensor_msgs::Image> depth_sub_;
+  message_filters::Subscriber<sensor_msgs::Image> labels_sub_;
+  message_filters::Subscriber<DepthBlobArray> blobs_sub_;
+  std::unique_ptr<message_filters::Synchronizer<Policy>> sync_;
+  ros::Publisher accepted_pub_;
+  ros::Publisher rejected_pub_;
+};
+
+}  // namespace pdt
+
+PLUGINLIB_EXPORT_CLASS(pdt::BlobFilterNodelet, nodelet::Nodelet)

@@ -1,0 +1,88 @@
+#include "ros_conversions.h"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace pdt {
+
+DepthBlob blobToMsg(const Blob& blob, BlobRejection rejection) {
+  DepthBlob m;
+  m.id = blob.id;
+  m.label = blob.label;
+  m.rejection = static_cast<uint8_t>(rejection);
+  m.bbox_x = static_cast<uint32_t>(blob.bbox.x);
+  m.bbox_y = static_cast<uint32_t>(blob.bbox.y);
+  m.bbox_width = static_cast<uint32_t>(blob.bbox.width);
+  m.bbox_height = static_cast<uint32_t>(blob.bbox.height);
+  m.centroid.x = blob.centroid.x();
+  m.centroid.y = blob.centroid.y();
+  m.centroid.z = blob.centroid.z();
+  m.width = blob.width;
+  m.height = blob.height;
+  m.top_height = blob.top_height;
+  m.bottom_height = blob.bottom_height;
+  m.depth_min = blob.depth_min;
+  m.depth_max = blob.depth_max;
+  m.point_count = blob.point_count;
+  m.area = blob.area;
+  return m;
+}
+
+Blob blobFromMsg(const DepthBlob& m) {
+  Blob b;
+  b.id = m.id;
+  b.label = m.label;
+  b.bbox = cv::Rect(static_cast<int>(m.bbox_x), static_cast<int>(m.bbox_y),
+                    static_cast<int>(m.bbox_width), static_cast<int>(m.bbox_height));
+  b.centroid = Eigen::Vector3f(m.centroid.x, m.centroid.y, m.centroid.z);
+  b.width = m.width;
+  b.height = m.height;
+  b.top_height = m.top_height;
+  b.bottom_height = m.bottom_height;
+  b.depth_min = m.depth_min;
+  b.depth_max = m.depth_max;
+  b.point_count = m.point_count;
+  b.area = m.area;
+  return b;
+}
+
+void floorToMsg(const FloorEstimate& floor, DepthBlobArray& msg) {
+  msg.floor_source = static_cast<uint8_t>(floor.source);
+  msg.floor_plane = {floor.plane.normal.x(), floor.plane.normal.y(), floor.plane.normal.z(),
+                     floor.plane.offset};
+}
+
+FloorEstimate floorFromMsg(const DepthBlobArray& msg) {
+  FloorEstimate floor;
+  if (msg.floor_source > static_cast<uint8_t>(FloorSource::kMountingRefined)) return floor;
+  floor.source = static_cast<FloorSource>(msg.floor_source);
+  floor.plane.normal = Eigen::Vector3f(msg.floor_plane[0], msg.floor_plane[1], msg.floor_plane[2]);
+  floor.plane.offset = msg.floor_plane[3];
+  if (!floor.plane.normal.allFinite() || floor.plane.normal.norm() < 0.5f) {
+    floor.source = FloorSource::kNone;
+  }
+  return floor;
+}
+
+CameraIntrinsics intrinsicsFromCameraInfo(const sensor_msgs::CameraInfo& info, uint32_t width,
+                                          uint32_t height) {
+  CameraIntrinsics k;
+  k.fx = static_cast<float>(info.K[0]);
+  k.fy = static_cast<float>(info.K[4]);
+  k.cx = static_cast<float>(info.K[2]);
+  k.cy = static_cast<float>(info.K[5]);
+  if (!(std::isfinite(k.fx) && std::isfinite(k.fy) && k.fx > 0.0f && k.fy > 0.0f)) {
+    throw std::invalid_argument("camera_info has no usable focal length in K");
+  }
+  if (info.width > 0 && info.height > 0 && (info.width != width || info.height != height)) {
+    const float sx = static_cast<float>(width) / static_cast<float>(info.width);
+    const float sy = static_cast<float>(height) / static_cast<float>(info.height);
+    k.fx *= sx;
+    k.cx = (k.cx + 0.5f) * sx - 0.5f;
+    k.fy *= sy;
+    k.cy = (k.cy + 0.5f) * sy - 0.5f;
+  }
+  return k;
+}
+
+}  // namespace pdt

@@ -1,0 +1,139 @@
+// Blob statistics and the human-statistics blob filter on synthetic scenes.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "pdt/core/blob_filter.h"
+#include "synthetic_depth.h"
+
+namespace {
+
+const pdt::CameraIntrinsics kK;
+const Eigen::Isometry3f kMount = pdt::mountingTransform(1.0f, 0.0f);
+
+pdt::BlobFilterResult filterScene(const pdt_test::Scene& scene, bool walls = true) {
+  pdt::SegmentationParams params;
+  params.robust.walls.enabled = walls;
+  pdt::SegmentationResult seg;
+  pdt::segmentDepth(pdt_test::renderDepth(scene, kK, kMount), kK, params, kMount, seg);
+  return pdt::filterBlobs(seg, pdt::BlobFilterParams{});
+}
+
+// The reason the largest blob got, kNone if it was accepted (largest by visible area).
+pdt::BlobRejection largestVerdict(const pdt::BlobFilterResult& res) {
+  float best = -1.0f;
+  pdt::BlobRejection why = pdt::BlobRejection::kNone;
+  for (const auto& b : res.accepted) {
+    if (b.area > best) { best = b.area; why = pdt::BlobRejection::kNone; }
+  }
+  for (const auto& r : res.rejected) {
+    if (r.blob.area > best) { best = r.blob.area; why = r.reason; }
+  }
+  return why;
+}
+
+TEST(BlobStatistics, BoxOfKnownSize) {
+  pdt_test::Scene scene;
+  scene.floor = false;
+  // Front face 0.5 m wide, 1.0 m tall at 3 m, centred on the optical axis (camera at 1 m).
+  scene.boxes.push_back({{3.0f, -0.25f, 0.5f}, {3.3f, 0.25f, 1.5f}});
+  pdt::SegmentationParams params;
+  pdt::SegmentationResult seg;
+  pdt::segmentDepth(pdt_test::renderDepth(scene, kK, kMount), kK, params, kMount, seg);
+  const std::vector<pdt::Blob> blobs = pdt::extractBlobs(seg);
+  ASSERT_EQ(blobs.size(), 1u);
+  const pdt::Blob& b = blobs[0];
+  EXPECT_NEAR(b.width, 0.5f, 0.02f);
+  EXPECT_NEAR(b.height, 1.0f, 0.02f);
+  EXPECT_NEAR(b.centroid.x(), 0.0f, 0.02f);
+  EXPECT_NEAR(b.centroid.y(), 0.0f, 0.02f);
+  EXPECT_NEAR(b.centroid.z(), 3.0f, 0.02f);
+  EXPECT_NEAR(b.top_height, 1.5f, 0.02f);
+  EXPECT_NEAR(b.depth_min, 3.0f, 0.01f);
+  EXPECT_NEAR(b.area, 0.5f, 0.03f);
+  // bbox: 0.5 m at 3 m is 87.5 px wide, 1.0 m is 175 px tall, around the principal point.
+  EXPECT_NEAR(b.bbox.width, 87.5, 3.0);
+  EXPECT_NEAR(b.bbox.height, 175.0, 3.0);
+  EXPECT_NEAR(b.bbox.x + 0.5 * b.bbox.width, 319.5, 2.0);
+}
+
+TEST(BlobFilter, AcceptsStandingPerson) {
+  pdt_test::Scene scene;
+  scene.addPerson(3.0f, 0.0f, 1.75f);
+  const auto res = filterScene(scene);
+  ASSERT_EQ(res.accepted.size(), 1u);
+  EXPECT_NEAR(res.accepted[0].top_height, 1.75f, 0.05f);
+}
+
+TEST(BlobFilter, AcceptsTorsoOnlyBehindACounter) {
+  pdt_test::Scene scene;
+  scene.addPerson(3.5f, 0.0f, 1.8f);
+  scene.boxes.push_back({{2.4f, -1.0f, 0.0f}, {2.8f, 1.0f, 1.1f}});  // counter hides the legs
+  const auto res = filterScene(scene);
+  ASSERT_EQ(res.accepted.size(), 1u);
+  EXPECT_LT(res.accepted[0].height, 0.8f);
+  EXPECT_GT(res.accepted[0].bottom_height, 1.0f);
+}
+
+TEST(BlobFilter, AcceptsSeatedPerson) {
+  pdt_test::Scene scene;
+  scene.addPerson(3.0f, 0.0f, 0.85f, 0.15f, 0.23f, 0.45f);     // trunk + head, top 1.30 m
+  scene.boxes.push_back({{2.55f, -0.25f, 0.0f}, {2.85f, 0.25f, 0.45f}});  // shins and seat
+  const auto res = filterScene(scene);
+  ASSERT_GE(res.accepted.size(), 1u);
+  EXPECT_NEAR(res.accepted[0].top_height, 1.30f, 0.05f);
+}
+
+TEST(BlobFilter, RejectsWallCouchTableClutter) {
+  pdt_test::Scene wall;
+  wall.addWall(3.0f, -1.5f, 1.5f);
+  EXPECT_NE(largestVerdict(filterScene(wall, false)), pdt::BlobRejection::kNone);
+  EXPECT_TRUE(filterScene(wall, true).accepted.empty());
+
+  pdt_test::Scene couch;  // seat 0.45 m, backrest to 0.85 m, 2 m wide
+  couch.boxes.push_back({{3.0f, -1.0f, 0.0f}, {3.9f, 1.0f, 0.45f}});
+  couch.boxes.push_back({{3.7f, -1.0f, 0.0f}, {3.9f, 1.0f, 0.85f}});
+  const auto couch_res = filterScene(couch);
+  EXPECT_TRUE(couch_res.accepted.empty());
+  std::printf("couch: %s\n", pdt::toString(largestVerdict(couch_res)));
+
+  pdt_test::Scene table;
+  table.boxes.push_back({{2.5f, -0.6f, 0.72f}, {3.3f, 0.6f, 0.76f}});
+  table.boxes.push_back({{2.55f, -0.55f, 0.0f}, {2.6f, -0.5f, 0.72f}});  // a leg
+  EXPECT_TRUE(filterScene(table).accepted.empty());
+
+  pdt_test::Scene clutter;
+  clutter.boxes.push_back({{2.0f, -0.2f, 0.0f}, {2.3f, 0.1f, 0.3f}});
+  clutter.boxes.push_back({{2.5f, 0.4f, 0.0f}, {2.7f, 0.6f, 0.6f}});
+  EXPECT_TRUE(filterScene(clutter).accepted.empty());
+}
+
+TEST(BlobFilter, SplitsTwoPeopleShoulderToShoulder) {
+  pdt_test::Scene scene;
+  scene.addPerson(3.0f, 0.22f, 1.78f);
+  scene.addPerson(3.0f, -0.22f, 1.70f);  // same depth, touching: one region
+  pdt::SegmentationParams params;
+  pdt::SegmentationResult seg;
+  pdt::segmentDepth(pdt_test::renderDepth(scene, kK, kMount), kK, params, kMount, seg);
+  const std::vector<pdt::Blob> whole = pdt::extractBlobs(seg);
+  ASSERT_EQ(whole.size(), 1u);
+  EXPECT_GT(whole[0].width, 0.8f);
+  const auto res = pdt::filterBlobs(seg, pdt::BlobFilterParams{});
+  EXPECT_EQ(res.split_blobs, 1);
+  ASSERT_EQ(res.accepted.size(), 2u);
+  // Optical x = -base y: one blob near each person.
+  const float x0 = res.accepted[0].centroid.x(), x1 = res.accepted[1].centroid.x();
+  EXPECT_NEAR(std::min(x0, x1), -0.22f, 0.06f);
+  EXPECT_NEAR(std::max(x0, x1), 0.22f, 0.06f);
+}
+
+TEST(BlobFilter, OnePersonIsNotSplit) {
+  pdt_test::Scene scene;
+  scene.addPerson(3.0f, 0.0f, 1.75f, 0.13f, 0.32f);  // broad, 0.64 m: wider than split_width
+  const auto res = filterScene(scene);
+  EXPECT_EQ(res.split_blobs, 0);
+  EXPECT_EQ(res.accepted.size(), 1u);
+}
+
+}  // namespace

@@ -1,0 +1,130 @@
+// Haar fallback wiring: cascade loading, the asynchronous single-slot worker, frame tags
+// and the latency window. The detector is injected so the tests control its timing.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <chrono>
+#include <future>
+#include <mutex>
+#include <stdexcept>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "pcd_frame.h"
+#include "pdt/core/haar_fallback.h"
+
+namespace {
+
+using namespace std::chrono_literals;
+
+// One detection whose x encodes the frame it was computed for.
+std::vector<pdt::HaarDetection> tagFrame(const pdt::HaarRequest& r) {
+  pdt::HaarDetection d;
+  d.rect = cv::Rect(static_cast<int>(r.frame_id), 0, 10, 10);
+  return {d};
+}
+
+pdt::HaarRequest request(uint64_t frame) {
+  const cv::Mat img(48, 64, CV_8UC3, cv::Scalar(90, 90, 90));
+  return pdt::makeHaarRequest(frame, img, {cv::Rect(0, 0, 64, 48)});
+}
+
+std::optional<pdt::HaarResult> waitForResult(pdt::HaarFallback& f) {
+  for (int i = 0; i < 500; ++i) {  // up to 5 s: a stuck worker fails instead of hanging
+    if (auto r = f.poll()) return r;
+    std::this_thread::sleep_for(10ms);
+  }
+  return std::nullopt;
+}
+
+TEST(HaarCascade, MissingFileThrowsNamingIt) {
+  pdt::HaarParams p;
+  p.cascade_path = "/nonexistent/upperbody.xml";
+  try {
+    pdt::HaarCascadeDetector d(p);
+    FAIL() << "no exception";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/upperbody.xml"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("opencv-data"), std::string::npos);
+  }
+}
+
+TEST(HaarCascade, UpperBodyCascadeRunsOnRegions) {
+  pdt::HaarParams p;
+  if (!pdt_test::fileExists(p.cascade_path)) GTEST_SKIP() << p.cascade_path << " missing";
+  pdt::HaarCascadeDetector d(p);
+  const cv::Mat img(480, 640, CV_8UC3, cv::Scalar(128, 128, 128));
+  // A region sticking out of the image is clipped, an empty one dropped.
+  const auto req = pdt::makeHaarRequest(3, img, {cv::Rect(500, 300, 400, 400), cv::Rect()});
+  ASSERT_EQ(req.regions.size(), 1u);
+  EXPECT_EQ(req.regions[0].rect, cv::Rect(500, 300, 140, 180));
+  EXPECT_TRUE(d.detect(req).empty());  // nothing on a uniform image
+}
+
+TEST(HaarFallback, ResultCarriesItsFrameId) {
+  pdt::HaarFallback f(pdt::HaarParams{}, tagFrame);
+  ASSERT_TRUE(f.asynchronous());
+  f.submit(request(7));
+  const auto r = waitForResult(f);
+  ASSERT_TRUE(r.has_value());
+  EXPECT_EQ(r->frame_id, 7u);
+  ASSERT_EQ(r->detections.size(), 1u);
+  EXPECT_EQ(r->detections[0].rect.x, 7);
+  EXPECT_FALSE(f.poll().has_value());  // taken once
+}
+
+TEST(HaarFallback, SlowRequestNeitherBlocksSubmitNorQueuesStaleFrames) {
+  std::promise<void> gate;
+  std::shared_future<void> open = gate.get_future().share();
+  std::atomic<bool> started{false};
+  std::mutex m;
+  std::vector<uint64_t> processed;
+  pdt::HaarFallback f(pdt::HaarParams{}, [&](const pdt::HaarRequest& r) {
+    {
+      std::lock_guard<std::mutex> lock(m);
+      processed.push_back(r.frame_id);
+    }
+    started = true;
+    open.wait();  // the first request stalls until the test opens the gate
+    return tagFrame(r);
+  });
+  f.submit(request(1));
+  for (int i = 0; i < 500 && !started; ++i) std::this_thread::sleep_for(10ms);
+  ASSERT_TRUE(started);
+  // The worker is stuck on frame 1: submits must still return (5 s guard against a hang).
+  for (uint64_t frame : {2u, 3u, 4u}) {
+    auto done = std::async(std::launch::async, [&f, frame] { f.submit(request(frame)); });
+    ASSERT_EQ(done.wait_for(5s), std::future_status::ready) << "submit blocked";
+  }
+  EXPECT_EQ(f.droppedRequests(), 2u);  // 2 and 3 replaced before they started
+  gate.set_value();
+  std::vector<uint64_t> results;
+  for (int i = 0; i < 5000 && (results.empty() || results.back() != 4u); ++i) {
+    if (auto r = f.poll()) results.push_back(r->frame_id);
+    std::this_thread::sleep_for(1ms);
+  }
+  // Frame 1's result may be overwritten by frame 4's before it is polled; frame 4 arrives.
+  ASSERT_FALSE(results.empty());
+  EXPECT_EQ(results.back(), 4u);
+  std::lock_guard<std::mutex> lock(m);
+  EXPECT_EQ(processed, (std::vector<uint64_t>{1u, 4u}));
+}
+
+TEST(HaarFallback, SynchronousModeAndLatencyWindow) {
+  pdt::HaarParams p;
+  p.asynchronous = false;
+  p.max_latency_frames = 1;
+  pdt::HaarFallback f(p, tagFrame);
+  f.submit(request(3));
+  EXPECT_FALSE(f.pollFresh(5).has_value());  // two frames old: dropped
+  EXPECT_FALSE(f.poll().has_value());        // and gone
+  f.submit(request(4));
+  const auto r = f.pollFresh(5);  // one frame old: used
+  ASSERT_TRUE(r.has_value());
+  EXPECT_EQ(r->frame_id, 4u);
+  f.submit(request(5));
+  ASSERT_TRUE(f.pollFresh(5).has_value());  // same frame (synchronous use)
+}
+
+}  // namespace

@@ -1,0 +1,124 @@
+// HOG layer: window geometry, model loading, and the default people detector on a real
+// Kinect frame (PCL's five_people.pcd, BSD-3-Clause; see /work/shared/data/README.md).
+#include <gtest/gtest.h>
+
+#include <opencv2/imgproc.hpp>
+
+#include <cstdio>
+#include <stdexcept>
+#include <string>
+
+#include "pcd_frame.h"
+#include "pdt/core/camera.h"
+#include "pdt/core/hog_classifier.h"
+
+namespace {
+
+// Repository root from this file's path (CMake compiles tests with absolute paths).
+std::string repoFile(const std::string& rel) {
+  const std::string here = __FILE__;
+  return here.substr(0, here.rfind("/test/gtest/")) + "/" + rel;
+}
+
+// Window of a person with ground point below the optical-frame centroid `c` on PCL's test
+// floor plane (normal pointing down, camera 1.266 m above), head `height` above the floor.
+pdt::PersonWindow windowOnPclFloor(const Eigen::Vector3f& c, float height) {
+  const Eigen::Vector3f n_down = Eigen::Vector3f(-0.0103586f, 0.997011f, 0.0765573f).normalized();
+  const float d = 1.26614f - n_down.dot(c);  // centroid height above the floor
+  const Eigen::Vector3f ground = c + d * n_down;
+  const Eigen::Vector3f head = ground - height * n_down;
+  const pdt::CameraIntrinsics k;
+  const auto v = [&](const Eigen::Vector3f& p) { return k.fy * p.y() / p.z() + k.cy; };
+  return {k.fx * c.x() / c.z() + k.cx, v(head), v(ground)};
+}
+
+TEST(HogWindow, BodySpansTheWindowsBodyRows) {
+  // A white "body" from row 100 to 340 (240 px) centred on column 320.
+  cv::Mat img(480, 640, CV_8UC3, cv::Scalar(0, 0, 0));
+  cv::rectangle(img, cv::Rect(300, 100, 40, 240), cv::Scalar(255, 255, 255), cv::FILLED);
+  const pdt::PersonWindow w{320.0f, 100.0f, 340.0f};
+  const cv::Mat win = pdt::extractWindowRegion(img, w, 1.0f, {64, 128}, 16.0f, 96.0f, 0);
+  ASSERT_EQ(win.size(), cv::Size(64, 128));
+  cv::Mat gray;
+  cv::cvtColor(win, gray, cv::COLOR_BGR2GRAY);
+  EXPECT_LT(gray.at<uchar>(12, 32), 30);   // above the head: background
+  EXPECT_GT(gray.at<uchar>(20, 32), 220);  // just below the head top
+  EXPECT_GT(gray.at<uchar>(108, 32), 220); // just above the feet
+  EXPECT_LT(gray.at<uchar>(116, 32), 30);  // below the feet
+  EXPECT_LT(gray.at<uchar>(64, 20), 30);   // beside the body (16 px wide in the window)
+}
+
+TEST(HogWindow, CutBodyIsBorderReplicated) {
+  cv::Mat img(480, 640, CV_8UC3, cv::Scalar(0, 0, 0));
+  img.rowRange(400, 480).setTo(cv::Scalar(200, 200, 200));
+  // Feet 200 px below the image: the lower window rows repeat the last image row.
+  const pdt::PersonWindow w{320.0f, 200.0f, 680.0f};
+  const cv::Mat win = pdt::extractWindowRegion(img, w, 1.0f, {64, 128}, 16.0f, 96.0f, 8);
+  ASSERT_EQ(win.size(), cv::Size(80, 144));
+  EXPECT_EQ(win.at<cv::Vec3b>(143, 40)[0], 200);
+}
+
+TEST(HogModelFile, MissingFileThrowsNamingIt) {
+  pdt::HogParams p;
+  p.model = pdt::HogModel::kFile;
+  p.model_path = "/nonexistent/hog.yml";
+  try {
+    pdt::HogClassifier c(p);
+    FAIL() << "no exception";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/hog.yml"), std::string::npos);
+  }
+}
+
+TEST(HogModelFile, ShippedModelLoads) {
+  pdt::HogParams p;
+  p.model = pdt::HogModel::kFile;
+  p.model_path = repoFile("models/hog_svm_pdt.yml");
+  if (!pdt_test::fileExists(p.model_path)) GTEST_SKIP() << p.model_path << " not trained yet";
+  const pdt::HogClassifier c(p);
+  EXPECT_EQ(c.descriptor().winSize, cv::Size(64, 128));
+  EXPECT_TRUE(c.descriptor().gammaCorrection);
+}
+
+class RealFrame : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    if (!pdt_test::loadPcdFrame(pdt_test::sharedDataDir() + "/real/five_people.pcd", frame_)) {
+      GTEST_SKIP() << "five_people.pcd not found (set PDT_SHARED_DATA)";
+    }
+  }
+  pdt_test::PcdFrame frame_;
+};
+
+TEST_F(RealFrame, DefaultModelFiresOnRealPeople) {
+  const pdt::HogClassifier hog(pdt::HogParams{});
+  // Three of the five people (back views, legs cut by the image bottom); the other two
+  // (half hidden and the nearest, cut at the hips) are below the default model's threshold.
+  const Eigen::Vector3f people[] = {{-0.92f, 0.20f, 2.17f}, {-0.60f, 0.22f, 2.42f},
+                                    {0.47f, 0.20f, 2.64f}};
+  for (const auto& c : people) {
+    const auto hit = hog.classify(frame_.bgr, windowOnPclFloor(c, 1.75f));
+    ASSERT_TRUE(hit.has_value());
+    std::printf("person at x=%.2f: score %.2f\n", c.x(), hit->score);
+    EXPECT_TRUE(hit->person) << "person at x=" << c.x() << " score " << hit->score;
+    // The hit lies on the person: its centre within 40 px of the body axis.
+    const float u = 525.0f * c.x() / c.z() + 319.5f;
+    EXPECT_NEAR(hit->rect.x + 0.5f * hit->rect.width, u, 40.0f);
+  }
+}
+
+TEST_F(RealFrame, DefaultModelSilentOnUniformAndNoise) {
+  const pdt::HogClassifier hog(pdt::HogParams{});
+  cv::Mat uniform(480, 640, CV_8UC3, cv::Scalar(128, 128, 128));
+  cv::Mat noise(480, 640, CV_8UC3);
+  cv::RNG rng(7);
+  rng.fill(noise, cv::RNG::NORMAL, cv::Scalar::all(128), cv::Scalar::all(40));
+  const pdt::PersonWindow w = windowOnPclFloor({-0.92f, 0.20f, 2.17f}, 1.75f);
+  for (const cv::Mat* img : {&uniform, &noise}) {
+    const auto hit = hog.classify(*img, w);
+    ASSERT_TRUE(hit.has_value());
+    EXPECT_FALSE(hit->person) << "score " << hit->score;
+  }
+}
+
+}  // namespace

@@ -1,0 +1,161 @@
+// Integrated detector on real Kinect frames (PCL's five_people.pcd and a desk scene,
+// BSD-3-Clause; see /work/shared/data/README.md), and the Haar layer's gating.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdio>
+#include <chrono>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "pcd_frame.h"
+#include "pdt/core/person_detector.h"
+
+namespace {
+
+const std::vector<Eigen::Vector3f> kFivePeople = {
+    {-0.92f, 0.20f, 2.17f}, {-0.60f, 0.22f, 2.42f}, {0.12f, 0.16f, 2.88f},
+    {0.47f, 0.20f, 2.64f},  {0.76f, 0.23f, 1.93f}};
+
+const char* layerName(pdt::DetectorLayer l) {
+  return l == pdt::DetectorLayer::kHog ? "HOG" : l == pdt::DetectorLayer::kHaar ? "HAAR" : "DEPTH";
+}
+
+// Deterministic offline configuration: the Haar fallback runs in the caller's thread.
+pdt::PersonDetectorParams offlineParams() {
+  pdt::PersonDetectorParams p;
+  p.haar.asynchronous = false;
+  return p;
+}
+
+class RealFrames : public ::testing::Test {
+ protected:
+  bool load(const std::string& name) {
+    return pdt_test::loadPcdFrame(pdt_test::sharedDataDir() + "/real/" + name, frame_);
+  }
+  pdt::PersonDetectionResult run(pdt::PersonDetector& det, uint64_t frame = 1) {
+    auto res = det.detect(frame_.bgr, frame_.depth, pdt::CameraIntrinsics{}, std::nullopt, frame);
+    for (size_t i = 0; i < res.blobs.accepted.size(); ++i) {
+      const auto& c = res.blobs.accepted[i].centroid;
+      std::printf("blob %zu at (%.2f %.2f %.2f): HOG %.2f\n", i, c.x(), c.y(), c.z(),
+                  res.hog[i].score);
+    }
+    for (const auto& d : res.persons) {
+      std::printf("%s %.2f at (%.2f %.2f %.2f), base (%.2f %.2f)\n", layerName(d.layer),
+                  d.confidence, d.position_camera.x(), d.position_camera.y(),
+                  d.position_camera.z(), d.position_base.x(), d.position_base.y());
+    }
+    const auto& t = res.timings;
+    std::printf("ms: seg %.2f filter %.2f hog %.2f haar %.2f total %.2f\n", t.segmentation,
+                t.filter, t.hog, t.haar, t.total);
+    return res;
+  }
+  pdt_test::PcdFrame frame_;
+};
+
+TEST_F(RealFrames, FivePeopleExactlyFiveDetections) {
+  if (!load("five_people.pcd")) GTEST_SKIP() << "five_people.pcd not found (PDT_SHARED_DATA)";
+  pdt::PersonDetector det(offlineParams());
+  const auto res = run(det);
+  EXPECT_EQ(res.persons.size(), 5u);
+  std::vector<bool> taken(res.persons.size(), false);
+  for (const auto& truth : kFivePeople) {
+    int match = -1;
+    for (size_t j = 0; j < res.persons.size(); ++j) {
+      if (!taken[j] && (res.persons[j].position_camera - truth).norm() <= 0.3f) {
+        match = static_cast<int>(j);
+        break;
+      }
+    }
+    EXPECT_GE(match, 0) << "no detection within 0.3 m of (" << truth.transpose() << ")";
+    if (match >= 0) taken[match] = true;
+  }
+  for (size_t j = 0; j < res.persons.size(); ++j) {
+    EXPECT_TRUE(taken[j]) << "false positive at " << res.persons[j].position_camera.transpose();
+  }
+}
+
+TEST_F(RealFrames, DeskSceneNoDetection) {
+  if (!load("no_people_desk.pcd")) GTEST_SKIP() << "no_people_desk.pcd not found";
+  pdt::PersonDetector det(offlineParams());
+  EXPECT_TRUE(run(det).persons.empty());
+}
+
+TEST_F(RealFrames, GroundPointsOnTheFloorAndCovariancesSet) {
+  if (!load("five_people.pcd")) GTEST_SKIP() << "five_people.pcd not found";
+  pdt::PersonDetector det(offlineParams());
+  const auto res = run(det);
+  ASSERT_TRUE(res.floor.valid());
+  const Eigen::Isometry3f T = pdt::mountingFromFloor(res.floor.plane);
+  for (const auto& d : res.persons) {
+    // base_link x is forward: about the optical depth for people seen nearly head-on.
+    EXPECT_NEAR(d.position_base.x(), d.position_camera.z(), 0.3f);
+    EXPECT_NEAR(d.position_base.y(), -d.position_camera.x(), 0.1f);
+    EXPECT_GT(d.covariance(0, 0), 0.0);
+    EXPECT_GT(d.covariance(1, 1), 0.0);
+    EXPECT_GT(d.covariance(2, 2), 9999.0);
+  }
+  // mountingFromFloor inverts floorFromMounting.
+  const pdt::FloorPlane back = pdt::floorFromMounting(T);
+  EXPECT_GT(back.normal.dot(res.floor.plane.normal), 0.999f);
+  EXPECT_NEAR(back.offset, res.floor.plane.offset, 1e-4f);
+}
+
+TEST_F(RealFrames, HaarOnlyWhenHogFindsNobody) {
+  if (!load("five_people.pcd")) GTEST_SKIP() << "five_people.pcd not found";
+  std::atomic<int> calls{0};
+  std::atomic<size_t> regions{0};
+  const pdt::HaarDetectFn counting = [&](const pdt::HaarRequest& r) {
+    ++calls;
+    regions = r.regions.size();
+    return std::vector<pdt::HaarDetection>{};
+  };
+  {
+    pdt::PersonDetector det(offlineParams(), counting);
+    const auto res = run(det);
+    ASSERT_FALSE(res.persons.empty());
+    EXPECT_FALSE(res.haar_requested);
+    EXPECT_EQ(calls, 0);
+  }
+  {
+    pdt::PersonDetectorParams p = offlineParams();
+    p.hog.hit_threshold = 1e9;  // HOG can never fire: the fallback must be asked
+    pdt::PersonDetector det(p, counting);
+    const auto res = run(det, 2);
+    EXPECT_TRUE(res.haar_requested);
+    EXPECT_EQ(calls, 1);
+    EXPECT_GT(regions, 0u);
+    EXPECT_EQ(res.haar_frame, std::optional<uint64_t>(2));
+  }
+}
+
+TEST_F(RealFrames, AsyncHaarResultUsedOnTheNextFrame) {
+  if (!load("five_people.pcd")) GTEST_SKIP() << "five_people.pcd not found";
+  std::atomic<int> calls{0};
+  // An upper body over the leftmost person, whatever the frame.
+  const pdt::HaarDetectFn fake = [&](const pdt::HaarRequest&) {
+    ++calls;
+    pdt::HaarDetection d;
+    d.rect = cv::Rect(40, 80, 120, 150);
+    d.neighbours = 5;
+    return std::vector<pdt::HaarDetection>{d};
+  };
+  pdt::PersonDetectorParams p;  // asynchronous (the default), latency 1 frame
+  p.hog.hit_threshold = 1e9;
+  pdt::PersonDetector det(p, fake);
+  const auto first = run(det, 1);
+  EXPECT_TRUE(first.haar_requested);
+  for (int i = 0; i < 500 && calls < 1; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));  // let the worker store it
+  const auto second = run(det, 2);
+  ASSERT_EQ(second.haar_frame, std::optional<uint64_t>(1));
+  ASSERT_EQ(second.persons.size(), 1u);
+  EXPECT_EQ(second.persons[0].layer, pdt::DetectorLayer::kHaar);
+  EXPECT_LT((second.persons[0].position_camera - kFivePeople[0]).head<1>().norm(), 0.3f);
+  EXPECT_NEAR(second.persons[0].position_camera.z(), kFivePeople[0].z(), 0.3f);
+}
+
+}  // namespace

@@ -1,0 +1,192 @@
+// Both segmentation modes on ray-cast synthetic depth scenes, and input validation.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+#include "pdt/core/blob_filter.h"
+#include "synthetic_depth.h"
+
+namespace {
+
+const pdt::CameraIntrinsics kK;
+
+struct SegRun {
+  pdt::SegmentationResult seg;
+  pdt::BlobFilterResult res;
+};
+
+SegRun segment(const cv::Mat& depth, pdt::SegmentationMode mode,
+            const std::optional<Eigen::Isometry3f>& mount = std::nullopt) {
+  pdt::SegmentationParams params;
+  params.mode = mode;
+  SegRun r;
+  pdt::segmentDepth(depth, kK, params, mount, r.seg);
+  r.res = pdt::filterBlobs(r.seg, pdt::BlobFilterParams{});
+  return r;
+}
+
+// Accepted blobs whose centroid lies within 0.2 m (laterally and in depth) of the visible
+// front of a person at base (x, y): optical x = -y, z ~ x - rx.
+void dump(const SegRun& r) {
+  std::printf("  floor src=%d n=(%.3f %.3f %.3f) off=%.3f inl=%d regions=%d\n",
+              static_cast<int>(r.seg.floor.source), r.seg.floor.plane.normal.x(),
+              r.seg.floor.plane.normal.y(), r.seg.floor.plane.normal.z(), r.seg.floor.plane.offset,
+              r.seg.floor.inliers, r.seg.num_regions);
+  for (const auto& j : r.res.rejected) {
+    const auto& b = j.blob;
+    if (b.area > 0.05f) {
+      std::printf("  rejected (%s) c=(%.2f %.2f %.2f) w=%.2f h=%.2f top=%.2f area=%.2f\n",
+                  pdt::toString(j.reason), b.centroid.x(), b.centroid.y(), b.centroid.z(), b.width,
+                  b.height, b.top_height, b.area);
+    }
+  }
+}
+
+int acceptedNear(const SegRun& r, float x, float y) {
+  int n = 0;
+  for (const auto& b : r.res.accepted) {
+    if (std::abs(b.centroid.x() + y) < 0.2f && std::abs(b.centroid.z() - (x - 0.1f)) < 0.2f &&
+        b.width < 0.6f) {
+      ++n;
+    }
+  }
+  return n;
+}
+
+const char* modeName(pdt::SegmentationMode m) {
+  return m == pdt::SegmentationMode::kRobust ? "robust" : "paper";
+}
+
+TEST(SegmentationSynthetic, PersonInFrontOfWallAtGaps) {
+  const Eigen::Isometry3f mount = pdt::mountingTransform(1.1f, 0.0f);
+  for (const float gap : {0.0f, 0.1f, 0.25f, 0.5f}) {
+    pdt_test::Scene scene;
+    scene.addPerson(2.5f, 0.0f, 1.75f);
+    scene.addWall(2.5f + 0.13f + gap);
+    const cv::Mat depth = pdt_test::renderDepth(scene, kK, mount);
+    for (const auto mode : {pdt::SegmentationMode::kRobust, pdt::SegmentationMode::kPaper}) {
+      // The floor shows only as a 0.2 m strip here: the robot's known mounting is given.
+      const SegRun r = segment(depth, mode, mount);
+      const int n = acceptedNear(r, 2.5f, 0.0f);
+      std::printf("[%s] wall gap %.2f m: %d person blob(s), %zu accepted, wall px %d\n",
+                  modeName(mode), gap, n, r.res.accepted.size(), r.seg.wall_pixels);
+      if (n != 1) dump(r);
+      if (mode == pdt::SegmentationMode::kRobust) {
+        EXPECT_EQ(n, 1) << "robust, gap " << gap;
+        EXPECT_EQ(r.res.accepted.size(), 1u) << "robust, gap " << gap;
+      }  // paper mode: reported only (its regions keep the floor, see segmentation_paper.cpp)
+    }
+  }
+}
+
+// A corridor wall seen at a grazing angle runs continuously in depth into the person leaning
+// on it: only the plane removal can cut them apart.
+TEST(SegmentationSynthetic, PersonTouchingSideWall) {
+  const Eigen::Isometry3f mount = pdt::mountingTransform(1.1f, 0.0f);
+  pdt_test::Scene scene;
+  scene.boxes.push_back({{0.5f, 0.8f, 0.0f}, {8.0f, 0.9f, 2.6f}});  // wall on the left
+  scene.addPerson(3.0f, 0.8f - 0.23f, 1.75f);
+  const cv::Mat depth = pdt_test::renderDepth(scene, kK, mount);
+  const SegRun r = segment(depth, pdt::SegmentationMode::kRobust, mount);
+  const int n = acceptedNear(r, 3.0f, 0.57f);
+  std::printf("[robust] side wall: %d person blob(s), %zu accepted, wall px %d\n", n,
+              r.res.accepted.size(), r.seg.wall_pixels);
+  if (n != 1) dump(r);
+  EXPECT_EQ(n, 1);
+  EXPECT_GT(r.seg.wall_pixels, 5000);
+}
+
+TEST(SegmentationSynthetic, SideBySidePeople25cmApartInDepth) {
+  pdt_test::Scene scene;
+  scene.addPerson(2.5f, 0.2f, 1.8f);
+  scene.addPerson(2.75f, -0.2f, 1.7f);  // overlaps the first in the image
+  const cv::Mat depth = pdt_test::renderDepth(scene, kK, pdt::mountingTransform(1.0f, 0.0f));
+  for (const auto mode : {pdt::SegmentationMode::kRobust, pdt::SegmentationMode::kPaper}) {
+    const SegRun r = segment(depth, mode);
+    const int a = acceptedNear(r, 2.5f, 0.2f), b = acceptedNear(r, 2.75f, -0.2f);
+    std::printf("[%s] side by side: near %d far %d, %zu accepted\n", modeName(mode), a, b,
+                r.res.accepted.size());
+    if (a != 1 || b != 1) dump(r);
+    if (mode == pdt::SegmentationMode::kRobust) {
+      EXPECT_EQ(a, 1);
+      EXPECT_EQ(b, 1);
+      EXPECT_EQ(r.res.accepted.size(), 2u);
+    }
+  }
+}
+
+TEST(SegmentationSynthetic, FloorRemovedFromTiltedCameraWithoutMounting) {
+  const float h = 1.2f, tilt = 15.0f * 3.14159265f / 180.0f;
+  const Eigen::Isometry3f mount = pdt::mountingTransform(h, tilt);
+  pdt_test::Scene scene;
+  scene.addPerson(4.0f, 0.3f, 1.75f);  // whole body in view below the 9.6 deg upper edge
+  const cv::Mat depth = pdt_test::renderDepth(scene, kK, mount);
+  const pdt::FloorPlane truth = pdt::floorFromMounting(mount);
+  const SegRun r = segment(depth, pdt::SegmentationMode::kRobust);
+  ASSERT_EQ(r.seg.floor.source, pdt::FloorSource::kEstimated);
+  EXPECT_GT(r.seg.floor.plane.normal.dot(truth.normal), std::cos(1.0f * 3.14159265f / 180.0f));
+  EXPECT_NEAR(r.seg.floor.plane.offset, h, 0.02f);
+  EXPECT_GT(r.seg.floor_pixels, 10000);
+  ASSERT_EQ(r.res.accepted.size(), 1u);
+  const pdt::Blob& b = r.res.accepted[0];
+  EXPECT_NEAR(b.top_height, 1.75f, 0.05f);
+  EXPECT_LT(b.bottom_height, 0.2f);  // the floor cut only takes the feet
+  EXPECT_LT(b.width, 0.6f);          // no floor strip attached
+  // With the mounting given, the estimate refines it.
+  const SegRun m = segment(depth, pdt::SegmentationMode::kRobust, mount);
+  EXPECT_EQ(m.seg.floor.source, pdt::FloorSource::kMountingRefined);
+  EXPECT_NEAR(m.seg.floor.plane.offset, h, 0.02f);
+  EXPECT_EQ(m.res.accepted.size(), 1u);
+}
+
+TEST(SegmentationSynthetic, MountingUsedWhenFloorNotVisible) {
+  pdt_test::Scene scene;
+  scene.floor = false;
+  scene.addPerson(3.0f, 0.0f, 1.75f);
+  pdt::SegmentationParams params;
+  pdt::SegmentationResult seg;
+  const Eigen::Isometry3f mount = pdt::mountingTransform(1.0f, 0.0f);
+  pdt::segmentDepth(pdt_test::renderDepth(scene, kK, mount), kK, params, mount, seg);
+  EXPECT_EQ(seg.floor.source, pdt::FloorSource::kMounting);
+  EXPECT_NEAR(seg.floor.plane.offset, 1.0f, 1e-5f);
+}
+
+TEST(SegmentationInput, InvalidDepthGivesNoBlobs) {
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  for (const float v : {nan, 0.0f}) {
+    const cv::Mat depth(480, 640, CV_32FC1, cv::Scalar(v));
+    for (const auto mode : {pdt::SegmentationMode::kRobust, pdt::SegmentationMode::kPaper}) {
+      const SegRun r = segment(depth, mode);
+      EXPECT_EQ(r.seg.num_regions, 0);
+      EXPECT_FALSE(r.seg.floor.valid());
+      EXPECT_TRUE(r.res.accepted.empty());
+      EXPECT_TRUE(r.res.rejected.empty());
+    }
+  }
+}
+
+TEST(SegmentationInput, ConstantDepthDoesNotCrash) {
+  const cv::Mat depth(480, 640, CV_32FC1, cv::Scalar(2.0f));
+  for (const auto mode : {pdt::SegmentationMode::kRobust, pdt::SegmentationMode::kPaper}) {
+    EXPECT_NO_THROW(segment(depth, mode));
+  }
+}
+
+TEST(SegmentationInput, BadInputsThrow) {
+  pdt::SegmentationParams params;
+  pdt::SegmentationResult seg;
+  EXPECT_THROW(pdt::segmentDepth(cv::Mat(), kK, params, std::nullopt, seg), std::invalid_argument);
+  EXPECT_THROW(pdt::segmentDepth(cv::Mat(480, 640, CV_16UC1, cv::Scalar(1000)), kK, params,
+                                 std::nullopt, seg),
+               std::invalid_argument);
+  EXPECT_THROW(pdt::segmentDepth(cv::Mat(480, 640, CV_32FC3), kK, params, std::nullopt, seg),
+               std::invalid_argument);
+  params.downsample = 0;
+  EXPECT_THROW(pdt::segmentDepth(cv::Mat(480, 640, CV_32FC1, cv::Scalar(2.0f)), kK, params,
+                                 std::nullopt, seg),
+               std::invalid_argument);
+}
+
+}  // namespace

@@ -1,0 +1,41 @@
+"""The trainer's window crop must match src/core/hog_classifier.cpp (same cases as
+test/gtest/test_hog_classifier.cpp), or the shipped SVM sees other crops than it learnt."""
+
+import cv2
+import numpy as np
+from pdt_hog.window import PersonWindow, extract_window, make_hog, train_linear_svm
+
+
+def test_body_spans_the_window_body_rows():
+    img = np.zeros((480, 640, 3), np.uint8)
+    img[100:340, 300:340] = 255
+    win = extract_window(img, PersonWindow(320.0, 100.0, 340.0))
+    assert win.shape == (128, 64, 3)
+    gray = cv2.cvtColor(win, cv2.COLOR_BGR2GRAY)
+    assert gray[12, 32] < 30 and gray[116, 32] < 30 and gray[64, 20] < 30
+    assert gray[20, 32] > 220 and gray[108, 32] > 220
+
+
+def test_cut_body_is_border_replicated():
+    img = np.zeros((480, 640, 3), np.uint8)
+    img[400:] = 200
+    win = extract_window(img, PersonWindow(320.0, 200.0, 680.0), search_px=8)
+    assert win.shape == (144, 80, 3)
+    assert win[143, 40, 0] == 200
+
+
+def test_hog_parameters_are_the_default_people_detectors():
+    hog, ref = make_hog(), cv2.HOGDescriptor()
+    assert hog.getDescriptorSize() == ref.getDescriptorSize() == 3780
+    assert hog.gammaCorrection == ref.gammaCorrection
+    assert hog.L2HysThreshold == ref.L2HysThreshold and hog.nbins == ref.nbins
+
+
+def test_linear_svm_separates_and_is_deterministic():
+    rng = np.random.default_rng(0)
+    x = np.vstack([rng.normal(1, 1, (200, 5)), rng.normal(-1, 1, (300, 5))])
+    y = np.concatenate([np.ones(200), -np.ones(300)])
+    w, b = train_linear_svm(x, y, 1e-3)
+    assert np.mean(np.sign(x @ w + b) == y) > 0.9
+    w2, b2 = train_linear_svm(x, y, 1e-3)
+    assert np.array_equal(w, w2) and b == b2
