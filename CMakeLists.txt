@@ -18,6 +18,7 @@ set(PDT_CATKIN_DEPS
 find_package(catkin REQUIRED COMPONENTS ${PDT_CATKIN_DEPS} message_generation)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc objdetect)
 find_package(Eigen3 REQUIRED)
+find_package(yaml-cpp REQUIRED)
 include_directories(SYSTEM ${OpenCV_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIR})
 
 add_message_files(FILES
@@ -37,7 +38,7 @@ catkin_package(
   INCLUDE_DIRS include
   LIBRARIES pdt_core pdt_nodelets
   CATKIN_DEPENDS ${PDT_CATKIN_DEPS} message_runtime
-  DEPENDS OpenCV EIGEN3
+  DEPENDS OpenCV EIGEN3 YAML_CPP
 )
 
 # ROS-free core: OpenCV, Eigen and std only. It gets no catkin include path, so a ROS
@@ -51,7 +52,7 @@ target_link_libraries(pdt_core ${OpenCV_LIBS})
 file(GLOB PDT_NODELET_SOURCES CONFIGURE_DEPENDS src/nodelets/*.cpp)
 add_library(pdt_nodelets ${PDT_NODELET_SOURCES})
 target_include_directories(pdt_nodelets SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
-target_link_libraries(pdt_nodelets pdt_core ${catkin_LIBRARIES})
+target_link_libraries(pdt_nodelets pdt_core ${catkin_LIBRARIES} ${YAML_CPP_LIBRARIES})
 add_dependencies(pdt_nodelets ${PROJECT_NAME}_generate_messages_cpp ${catkin_EXPORTED_TARGETS})
 
 # Benchmarks: one executable per src/bench/*.cpp, on the core library; they measure and

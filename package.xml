@@ -32,12 +32,14 @@
   <depend>rosbag</depend>
   <depend>libopencv-dev</depend>
   <depend>eigen</depend>
+  <depend>yaml-cpp</depend>
 
   <build_depend>message_generation</build_depend>
   <build_export_depend>message_runtime</build_export_depend>
   <exec_depend>message_runtime</exec_depend>
 
   <!-- scripts/: synthetic data, training, evaluation, plots -->
+  <exec_depend>rviz</exec_depend>
   <exec_depend>rospy</exec_depend>
   <exec_depend>genpy</exec_depend>
   <exec_depend>python3-numpy</exec_depend>

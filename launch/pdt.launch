@@ -13,7 +13,6 @@
   <arg name="estimate_topic" default="/mbot_person_estimated_data"/>
   <!-- paper | robust (config/segmentation.yaml documents both) -->
   <arg name="segmentation_mode" default="robust"/>
-  <arg name="detector" default="true"/>
   <arg name="tracker" default="true"/>
 
   <node if="$(arg start_manager)" pkg="nodelet" type="nodelet" name="$(arg manager)"

@@ -44,6 +44,8 @@ def main() -> int:
           f"{s.duration:g} s, 1 core (pid affinity {sorted(os.sched_getaffinity(0))})")
     print(f"generator: {s.fps:.1f} frames/s ({1e3 / s.fps:.1f} ms/frame, "
           f"{s.fps / a.rate:.2f}x real time); goal >= 20 frames/s")
+    print(f"CPU time: {s.cpu_fps:.1f} frames/s ({1e3 / s.cpu_fps:.1f} ms/frame; wall minus "
+          f"time other processes took from this core)")
     stages = ", ".join(f"{k} {v:.1f}" for k, v in s.timings_ms.items())
     print(f"per frame (ms): {stages}")
     mb = s.size_bytes / 1e6

@@ -39,8 +39,7 @@ install_python_packages() {
   [ -x "$PDT_VENV/bin/python" ] || /usr/bin/python3 -m venv --system-site-packages "$PDT_VENV"
   local stamp=$PDT_VENV/.pdt-requirements
   local want
-  want=$(cat "$PDT_ROOT/requirements/requirements.txt" "$PDT_ROOT/requirements/constraints.txt" \
-    | sha256sum | cut -d' ' -f1)
+  want=$(cat "$PDT_ROOT"/requirements/*.txt | sha256sum | cut -d' ' -f1)
   if [ -f "$stamp" ] && [ "$(cat "$stamp")" = "$want" ]; then
     log "pip: requirements unchanged"
     return
@@ -48,6 +47,8 @@ install_python_packages() {
   log "pip: installing requirements into $PDT_VENV"
   "$PDT_VENV/bin/pip" install -q --disable-pip-version-check \
     -c "$PDT_ROOT/requirements/constraints.txt" -r "$PDT_ROOT/requirements/requirements.txt"
+  "$PDT_VENV/bin/pip" install -q --disable-pip-version-check --no-deps \
+    -c "$PDT_ROOT/requirements/constraints.txt" -r "$PDT_ROOT/requirements/requirements-nodeps.txt"
   echo "$want" >"$stamp"
 }
 

@@ -60,6 +60,7 @@ from pdt_hog.window import (  # noqa: E402
 )
 
 RGB_TOPIC = "/mbot06/camera/rgb/image_raw"
+DEPTH_TOPIC = "/mbot06/camera/depth_registered/image_raw"
 GT_TOPIC = "/pdt/gt/persons"
 FX = FY = 525.0
 CX, CY = 319.5, 239.5
@@ -68,6 +69,7 @@ CX, CY = 319.5, 239.5
 @dataclass
 class Frame:
     bgr: np.ndarray
+    depth_mm: np.ndarray  # uint16, 0 = no reading
     t_cw: np.ndarray  # world -> camera optical, 4x4
     persons: list  # pdt/PersonGroundTruth
 
@@ -101,21 +103,23 @@ def read_frames(path: Path) -> list[Frame]:
     import rosbag
     from pdt_synth.render import camera_pose_world
 
-    images, gts = {}, {}
+    images, depths, gts = {}, {}, {}
     with rosbag.Bag(str(path)) as bag:
-        for topic, msg, _ in bag.read_messages(topics=[RGB_TOPIC, GT_TOPIC]):
+        for topic, msg, _ in bag.read_messages(topics=[RGB_TOPIC, DEPTH_TOPIC, GT_TOPIC]):
             key = msg.header.stamp.to_nsec()
             if topic == RGB_TOPIC:
                 images[key] = np.frombuffer(msg.data, np.uint8).reshape(msg.height, msg.width, 3)
+            elif topic == DEPTH_TOPIC:
+                depths[key] = np.frombuffer(msg.data, "<u2").reshape(msg.height, msg.width)
             else:
                 gts[key] = msg
     frames = []
-    for key in sorted(set(images) & set(gts)):
+    for key in sorted(set(images) & set(depths) & set(gts)):
         g = gts[key]
         pose = (g.robot_pose_world.position.x, g.robot_pose_world.position.y,
                 yaw_of(g.robot_pose_world.orientation))
         t_cw = np.linalg.inv(camera_pose_world(pose))
-        frames.append(Frame(images[key], t_cw, list(g.persons)))
+        frames.append(Frame(images[key], depths[key], t_cw, list(g.persons)))
     return frames
 
 
@@ -170,19 +174,28 @@ def overlaps_person(f: Frame, w: PersonWindow) -> bool:
 
 
 def random_windows(f: Frame, n: int, rng) -> list[PersonWindow]:
-    """Person-shaped windows at random floor points in view: standing or seated heights."""
+    """Person-shaped windows (standing or seated heights) where a blob could be: half at
+    random floor points in view, half standing on a random depth pixel's floor point (on
+    walls, furniture, clutter, as the segmentation's candidates are)."""
     t_wc = np.linalg.inv(f.t_cw)
     out = []
-    for _ in range(n * 4):
+    for i in range(n * 4):
         if len(out) == n:
             break
-        r, b = rng.uniform(0.8, 6.0), rng.uniform(-0.5, 0.5)
-        cam_fwd = t_wc[:3, 2] * np.array([1, 1, 0])
-        yaw = math.atan2(cam_fwd[1], cam_fwd[0]) + b
-        g = t_wc[:3, 3] + r * np.array([math.cos(yaw), math.sin(yaw), 0.0])
+        if i % 2:
+            r, b = rng.uniform(0.8, 6.0), rng.uniform(-0.5, 0.5)
+            cam_fwd = t_wc[:3, 2] * np.array([1, 1, 0])
+            yaw = math.atan2(cam_fwd[1], cam_fwd[0]) + b
+            g = t_wc[:3, 3] + r * np.array([math.cos(yaw), math.sin(yaw), 0.0])
+        else:
+            pu, pv = int(rng.integers(0, f.depth_mm.shape[1])), int(rng.integers(0, 400))
+            z = f.depth_mm[pv, pu] * 1e-3
+            if not 0.5 < z < 7.0:
+                continue
+            g = t_wc[:3, :3] @ np.array([(pu - CX) * z / FX, (pv - CY) * z / FY, z]) + t_wc[:3, 3]
         g[2] = 0.0
         u, vb, zb = project(f.t_cw, g)
-        _, vt, zt = project(f.t_cw, (g[0], g[1], rng.uniform(1.0, 1.95)))
+        _, vt, zt = project(f.t_cw, (g[0], g[1], rng.uniform(1.0, 2.1)))
         w = PersonWindow(u, vt, vb)
         if zb > 0.5 and zt > 0.5 and -40 < u < 680 and vb - vt > 24 and not overlaps_person(f, w):
             out.append(w)

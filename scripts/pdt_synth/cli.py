@@ -51,10 +51,9 @@ def _check(name: str, args) -> int:
     from . import generate, scenario_checks, scenarios
 
     scn = scenarios.get(name, args.split, args.seed)
-    plan = generate.make_plan(scn, generate.Options(rate=args.rate, duration=args.duration))
-    problems = scenario_checks.path_problems(generate.Sequence(plan, generate.Options()).world,
-                                             plan)
-    seq = generate.Sequence(plan, generate.Options(rate=args.rate))
+    opt = generate.Options(rate=args.rate, duration=args.duration, progress=False)
+    seq = generate.Sequence(generate.make_plan(scn, opt), opt)
+    problems = scenario_checks.path_problems(seq.world, seq.plan)
     problems += scenario_checks.visual_failures(seq)
     for line in problems or [f"{name}/{args.split}: all {len(scn.checks)} checks hold"]:
         print(line)

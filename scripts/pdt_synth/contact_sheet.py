@@ -50,9 +50,12 @@ def draw_gt(tile_bgr: np.ndarray, gt_msg, scale: float) -> np.ndarray:
         x, y = int(p.bbox_x * scale), int(p.bbox_y * scale)
         w, h = int(round(p.bbox_width * scale)), int(round(p.bbox_height * scale))
         cv2.rectangle(out, (x, y), (x + max(w, 1) - 1, y + max(h, 1) - 1), c, 1)
+        if w * h < 40:  # a sliver at the border: the box says enough
+            continue
         dist = float(np.hypot(p.position_robot.x, p.position_robot.y))
         label = f"{p.person_id}: {dist:.1f}m {100 * p.visible_fraction:.0f}%"
-        _text(out, label, (min(x + 2, TILE_W - 80), y + 12 if y < 30 else y - 4), 0.38, c)
+        # above the box, or inside it when the box touches the tile's top caption
+        _text(out, label, (min(x + 2, TILE_W - 80), y + 30 if y < 30 else y - 4), 0.38, c)
     return out
 
 

@@ -49,10 +49,15 @@ class Summary:
     gt_available: float  # fraction of frames with both foundperson and foundMBOT
     person_in_view: float  # fraction of frames where the target person has visible pixels
     timings_ms: dict
+    cpu_s: float = 0.0  # process CPU time: immune to other processes sharing the core
 
     @property
     def fps(self) -> float:
         return self.frames / self.wall_s if self.wall_s > 0 else float("nan")
+
+    @property
+    def cpu_fps(self) -> float:
+        return self.frames / self.cpu_s if self.cpu_s > 0 else float("nan")
 
     def lines(self) -> list[str]:
         mb = self.size_bytes / 1e6
@@ -62,7 +67,8 @@ class Summary:
             f"frames:     {self.frames} over {self.duration:.1f} s",
             f"persons:    {self.persons}",
             f"file size:  {mb:.1f} MB ({mb / max(self.duration, 1e-9) * 60:.0f} MB/min)",
-            f"speed:      {self.fps:.1f} frames/s ({self.wall_s:.1f} s wall)",
+            f"speed:      {self.fps:.1f} frames/s ({self.wall_s:.1f} s wall, "
+            f"{self.cpu_fps:.1f} frames/s of CPU time)",
             f"ISR GT available (person and robot): {100 * self.gt_available:.0f}% of frames",
             f"target person visible: {100 * self.person_in_view:.0f}% of frames",
         ]
@@ -183,7 +189,7 @@ class Sequence:
 def generate(scn: Scenario, out: str | Path, opt: Options | None = None) -> Summary:
     """Write one scenario to the bag file `out`; returns the run's summary."""
     opt = opt or Options()
-    wall0 = time.perf_counter()
+    wall0, cpu0 = time.perf_counter(), time.process_time()
     plan = make_plan(scn, opt)
     seq = Sequence(plan, opt)
     n = len(plan.cam_times)
@@ -204,12 +210,12 @@ def generate(scn: Scenario, out: str | Path, opt: Options | None = None) -> Summ
             write_odometry(bag, plan, j)
             j += 1
     bar.close()
-    wall = time.perf_counter() - wall0
+    wall, cpu = time.perf_counter() - wall0, time.process_time() - cpu0
     both = plan.avail.found_person & plan.avail.found_robot
     return Summary(Path(out), plan.scenario.name, plan.scenario.split, plan.scenario.seed, n,
                    len(plan.bodies), plan.scenario.duration, Path(out).stat().st_size, wall,
                    float(both.mean()) if n else 0.0, in_view / max(n, 1),
-                   {k: v / max(n, 1) for k, v in timings.items()})
+                   {k: v / max(n, 1) for k, v in timings.items()}, cpu)
 
 
 def _progress(n: int, name: str, enabled: bool):

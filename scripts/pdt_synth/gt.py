@@ -22,6 +22,7 @@ from .types import PersonState, PersonView
 POSTURE_CODE = {"stand": 0, "walk": 1, "sit": 2}
 GT_VAR_XY = 0.03**2  # stated accuracy of the stereo GT, m^2
 GT_VAR_YAW = np.deg2rad(3.0) ** 2
+BURST_SHAPE = 3.0  # gamma shape of dropout / availability durations
 UNUSED_YAW_VAR = 1e6  # the person's orientation is not measured by the GT system
 
 
@@ -46,7 +47,9 @@ def burst_mask(n: int, rate: float, frac: float, mean_burst_s: float,
     t, off = 0.0, rng.random() < frac
     end = n / rate
     while t < end:
-        dur = rng.exponential(mean_burst_s if off else mean_on)
+        # gamma, not exponential: dropouts come and go at a more regular pace, so a 30 s
+        # sequence gets close to the long-run fraction
+        dur = rng.gamma(BURST_SHAPE, (mean_burst_s if off else mean_on) / BURST_SHAPE)
         if off:
             mask[int(t * rate):int(np.ceil((t + dur) * rate))] = True
         t += dur

@@ -175,12 +175,18 @@ def three_people(j: J, dur: float):
                 Walk((j.p((4.2, 2.5)), j.p((5.2, 1.95))), j.v(0.8)),
                 Pause(j.s(3.0), PI), Walk((j.p((4.1, 2.6)), j.p((5.3, 2.6))), j.v(0.9)),
                 Pause(j.s(4.0), -2.5), Walk((j.p((4.5, 2.1)), j.p((4.2, 2.8))), j.v(0.9)),
+                *[w for _ in range(3) for w in (
+                    Pause(j.s(3.0), -1.5), Walk((j.p((5.3, 2.5)),), j.v(0.8)),
+                    Pause(j.s(2.0), 2.5), Walk((j.p((4.2, 2.6)),), j.v(0.8)))],
                 Pause(dur, -1.5))
     c = _person(j, (7.2, 3.6), PI,
                 Walk((j.p("door_living_kitchen", 0.05), j.p((4.3, 3.6)), j.p((2.4, 3.5))),
                      j.v(1.1)), Pause(j.s(4.0), -PI / 2),
                 Walk((j.p((4.0, 3.5)), j.p((5.3, 3.3)), (6.0, 3.2), j.p((7.2, 3.6))), j.v(1.1)),
                 Pause(j.s(5.0)), Walk(((6.0, 3.2), j.p((4.6, 3.6))), j.v(1.0)),
+                *[w for _ in range(2) for w in (
+                    Pause(j.s(3.0), -PI / 2), Walk((j.p((3.8, 3.5)),), j.v(0.7)),
+                    Pause(j.s(3.0), -PI / 2), Walk((j.p((4.8, 3.55), 0.05),), j.v(0.7)))],
                 Pause(dur, -PI / 2))
     robot = RobotScript((5.3, 1.15, j.yaw(2.3)),
                         (Wait(j.s(10.0)), Turn(j.yaw(2.0), 0.15), Wait(j.s(10.0)),
@@ -331,11 +337,12 @@ def demo(j: J, dur: float):
     a = _person(j, (5.5, 2.6), PI,
                 Walk((j.p((4.0, 2.7)), j.p((3.9, 3.5)), j.p((2.4, 3.5))), j.v(0.9)),
                 Pause(j.s(3.5, 0.1), -PI / 2), Walk((j.p((4.2, 3.3)), j.p((5.3, 2.4))), j.v(1.0)),
-                Pause(dur, PI))
+                Pause(j.s(1.5), PI), Walk((j.p((4.3, 2.4)), j.p((3.9, 3.45))), j.v(0.9)),
+                Pause(dur, -PI / 2))
     b = _person(j, (3.9, 3.6), 0.0,
                 Walk((j.p((5.4, 3.55)), j.p((5.0, 2.2))), j.v(0.8)), Pause(j.s(2.0), PI),
                 Walk((j.p((4.2, 2.2)), j.p((4.2, 3.5)), j.p((5.3, 3.4))), j.v(0.9)),
-                Pause(dur, -2.0))
+                Pause(j.s(1.0), -2.0), Walk((j.p((5.0, 2.1)),), j.v(0.8)), Pause(dur, 2.3))
     robot = RobotScript((5.0, 1.05, j.yaw(2.0)),
                         (Wait(j.s(4.0)), Drive(((4.7, 1.0),), 0.2, j.yaw(1.8)), Wait(dur)))
     checks = (Check("visible", 0.0, 6.0),)

@@ -1,6 +1,7 @@
 // Integrated detector timing on real Kinect frames, with full-frame HOG and Haar scans as
 // the reference peers (what the blob restriction saves).
-//   pdt_person_detector [frame.pcd ...] [--runs N] [--model models/hog_svm_pdt.yml]
+//   pdt_person_detector [frame.pcd ...] [--runs N] [--model models/hog_svm_pdt.yml [--both]]
+// --model: our SVM alone; with --both, ours or OpenCV's default (HogModel::kBoth).
 // Default frames: $PDT_SHARED_DATA/real/{five_people,no_people_desk}.pcd (from
 // PointCloudLibrary/pcl, BSD-3-Clause; see /work/shared/data/README.md). The bench links
 // pdt_core only, so it reads the organized binary_compressed PCD itself (LZF).
@@ -133,9 +134,12 @@ int main(int argc, char** argv) {
   std::vector<std::string> frames;
   int runs = 30;
   std::string model;
+  bool both = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    if (a == "--runs" && i + 1 < argc) {
+    if (a == "--both") {
+      both = true;
+    } else if (a == "--runs" && i + 1 < argc) {
       runs = std::max(1, std::atoi(argv[++i]));
     } else if (a == "--model" && i + 1 < argc) {
       model = argv[++i];
@@ -154,15 +158,16 @@ int main(int argc, char** argv) {
   pdt::PersonDetectorParams params;
   params.haar.asynchronous = false;  // time the cascade too when it runs
   if (!model.empty()) {
-    params.hog.model = pdt::HogModel::kFile;
+    params.hog.model = both ? pdt::HogModel::kBoth : pdt::HogModel::kFile;
     params.hog.model_path = model;
   }
   pdt::PersonDetector detector(params);
   cv::HOGDescriptor full_hog;
   full_hog.setSVMDetector(cv::HOGDescriptor::getDefaultPeopleDetector());
   pdt::HaarCascadeDetector full_haar(params.haar);
-  std::printf("HOG model: %s; %d runs per frame, 1 OpenCV thread\n",
-              model.empty() ? "OpenCV default people detector" : model.c_str(), runs);
+  std::printf("HOG model: %s%s; %d runs per frame, 1 OpenCV thread\n",
+              model.empty() ? "OpenCV default people detector" : model.c_str(),
+              both && !model.empty() ? " + OpenCV default" : "", runs);
   for (const std::string& path : frames) {
     cv::Mat bgr, depth;
     if (!loadPcd(path, bgr, depth)) {

@@ -45,7 +45,12 @@ cv::Mat extractWindowRegion(const cv::Mat& image, const PersonWindow& w, float s
                             const cv::Size& win_size, float top_margin, float body_height,
                             int search_px, cv::Point2f* origin, float* px_per_window_px) {
   const float body_px = (w.v_bottom - w.v_top) * scale;
-  if (!(body_px > 1.0f) || image.empty()) return {};
+  // Also rejects absurd windows (a near-degenerate floor projection) before int overflow.
+  if (!(body_px > 1.0f) || body_px > 20.0f * image.rows || image.empty() ||
+      !std::isfinite(w.u) || !std::isfinite(w.v_top) || std::abs(w.u) > 1e5f ||
+      std::abs(w.v_top) > 1e5f) {
+    return {};
+  }
   const float k = body_height / body_px;  // window px per image px
   const cv::Size out_size(win_size.width + 2 * search_px, win_size.height + 2 * search_px);
   // Vertical centre kept fixed across scales: head and feet estimates err symmetrically.
@@ -86,15 +91,21 @@ cv::Mat extractWindowRegion(const cv::Mat& image, const PersonWindow& w, float s
 HogClassifier::HogClassifier(const HogParams& params) : params_(params) {
   if (params_.scales.empty()) throw std::invalid_argument("HogParams.scales is empty");
   if (params_.search_strides < 0) throw std::invalid_argument("HogParams.search_strides < 0");
-  if (params_.model == HogModel::kFile) {
-    loadHogModel(params_.model_path, hog_);
-  } else {
-    hog_.setSVMDetector(cv::HOGDescriptor::getDefaultPeopleDetector());
+  if (params_.model != HogModel::kOpenCvDefault) {
+    loadHogModel(params_.model_path, hogs_.emplace_back());
+  }
+  if (params_.model != HogModel::kFile) {
+    hogs_.emplace_back().setSVMDetector(cv::HOGDescriptor::getDefaultPeopleDetector());
+  }
+  if (hogs_.front().winSize != hogs_.back().winSize) {
+    throw std::runtime_error("HOG model '" + params_.model_path +
+                             "' must have the default detector's 64x128 window for kBoth");
   }
 }
 
 std::optional<HogHit> HogClassifier::classify(const cv::Mat& bgr, const PersonWindow& w) const {
-  const cv::Size stride = hog_.blockStride;
+  const cv::Size win = hogs_.front().winSize;
+  const cv::Size stride = hogs_.front().blockStride;
   const int search_px = params_.search_strides * stride.width;
   std::optional<HogHit> best;
   std::vector<cv::Point> locations;
@@ -102,23 +113,25 @@ std::optional<HogHit> HogClassifier::classify(const cv::Mat& bgr, const PersonWi
   for (const float scale : params_.scales) {
     cv::Point2f origin;
     float px = 1.0f;
-    const cv::Mat region = extractWindowRegion(bgr, w, scale, hog_.winSize, params_.top_margin,
+    const cv::Mat region = extractWindowRegion(bgr, w, scale, win, params_.top_margin,
                                                params_.body_height, search_px, &origin, &px);
     if (region.empty()) continue;
-    // All windows scored (threshold below any margin) so the caller sees the best one.
-    hog_.detect(region, locations, weights, -std::numeric_limits<double>::max(), stride,
-                cv::Size(0, 0));
-    for (size_t i = 0; i < locations.size() && i < weights.size(); ++i) {
-      if (best && weights[i] <= best->score) continue;
-      HogHit hit;
-      hit.score = weights[i];
-      hit.rect = cv::Rect(cv::Point(static_cast<int>(origin.x + locations[i].x * px),
-                                    static_cast<int>(origin.y +
-                                                     (locations[i].y + params_.top_margin) * px)),
-                          cv::Size(static_cast<int>(hog_.winSize.width * px),
-                                   static_cast<int>(params_.body_height * px))) &
-                 cv::Rect(0, 0, bgr.cols, bgr.rows);
-      best = hit;
+    for (const cv::HOGDescriptor& hog : hogs_) {
+      // All windows scored (threshold below any margin) so the caller sees the best one.
+      hog.detect(region, locations, weights, -std::numeric_limits<double>::max(), stride,
+                 cv::Size(0, 0));
+      for (size_t i = 0; i < locations.size() && i < weights.size(); ++i) {
+        if (best && weights[i] <= best->score) continue;
+        const cv::Point2f tl(origin.x + locations[i].x * px,
+                             origin.y + (locations[i].y + params_.top_margin) * px);
+        HogHit hit;
+        hit.score = weights[i];
+        hit.rect = cv::Rect(cv::Point(static_cast<int>(tl.x), static_cast<int>(tl.y)),
+                            cv::Size(static_cast<int>(win.width * px),
+                                     static_cast<int>(params_.body_height * px))) &
+                   cv::Rect(0, 0, bgr.cols, bgr.rows);
+        best = hit;
+      }
     }
     // Scales are tried in order (expected size first): once one window is a person, the
     // other scales would only refine the score, and HOG is the detector's largest cost.

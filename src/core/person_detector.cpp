@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 namespace pdt {
 
@@ -69,6 +70,9 @@ PersonWindow personWindow(const Blob& blob, const FloorEstimate& floor,
   }
   const Eigen::Vector3f& n = floor.plane.normal;
   const Eigen::Vector3f ground = c - floor.plane.height(c) * n;
+  if (!(ground.z() > 0.3f)) {  // floor point behind or at the camera: implausible floor
+    return personWindow(blob, FloorEstimate{}, k, params);
+  }
   w.v_bottom = project(k, ground);
   float h = std::isfinite(blob.top_height) ? blob.top_height : params.default_person_height;
   if (top_cut) h = std::max(h, params.default_person_height);
@@ -85,9 +89,97 @@ PersonDetector::PersonDetector(const PersonDetectorParams& params, HaarDetectFn 
   }
 }
 
+PersonDetection PersonDetector::makeDetection(DetectorLayer layer, double confidence,
+                                              const Eigen::Vector3f& p_cam, const cv::Rect& bbox,
+                                              int blob) const {
+  PersonDetection d;
+  d.layer = layer;
+  d.confidence = confidence;
+  d.position_camera = p_cam;
+  const FloorEstimate& floor = seg_.floor;
+  const Eigen::Vector3f ground =
+      floor.valid() ? Eigen::Vector3f(p_cam - floor.plane.height(p_cam) * floor.plane.normal)
+                    : p_cam;
+  d.position_base = T_base_camera_ * ground;
+  d.position_base.z() = 0.0f;
+  d.covariance.topLeftCorner<2, 2>() =
+      measurementCovariance(d.position_base.head<2>().cast<double>(), mount_, params_.noise);
+  d.covariance(2, 2) = 1e4;  // height is not measured (msg: unset > 9999)
+  d.bbox = bbox;
+  d.blob = blob;
+  return d;
+}
+
+std::vector<cv::Rect> PersonDetector::haarRegions(const PersonDetectionResult& res) const {
+  std::vector<std::pair<float, cv::Rect>> cands;  // (depth, region): nearest first
+  for (size_t i = 0; i < res.blobs.accepted.size(); ++i) {
+    const Blob& b = res.blobs.accepted[i];
+    if (!res.hog[i].person) cands.emplace_back(b.centroid.z(), b.bbox);
+  }
+  for (const RejectedBlob& r : res.blobs.rejected) {
+    if (mayHidePerson(r.reason)) cands.emplace_back(r.blob.centroid.z(), r.blob.bbox);
+  }
+  std::stable_sort(cands.begin(), cands.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::vector<cv::Rect> regions;
+  for (const auto& [z, bbox] : cands) {
+    if (z > params_.haar_max_depth) break;
+    if (static_cast<int>(regions.size()) == params_.haar_max_regions) break;
+    regions.push_back(padded(bbox, params_.haar_region_pad));
+  }
+  return regions;
+}
+
+void PersonDetector::haarLayer(const cv::Mat& bgr, const cv::Mat& depth,
+                               const CameraIntrinsics& k, uint64_t frame_id,
+                               std::vector<PersonDetection>& found, PersonDetectionResult& out) {
+  const bool hog_found = !found.empty();
+  if (!hog_found) {
+    const std::vector<cv::Rect> regions = haarRegions(out);
+    if (!regions.empty()) {
+      haar_->submit(makeHaarRequest(frame_id, bgr, regions));
+      out.haar_requested = true;
+    }
+  }
+  // Polled every frame so that a stale result never outlives the frame it was for.
+  const auto res = haar_->pollFresh(frame_id);
+  if (!res || hog_found) return;
+  out.haar_frame = res->frame_id;
+  for (const HaarDetection& d : res->detections) {
+    const auto z = upperBodyDepth(depth, d.rect);
+    if (!z) continue;
+    const float width_m = d.rect.width * *z / k.fx;
+    if (width_m < params_.haar_min_width_m || width_m > params_.haar_max_width_m) continue;
+    const Eigen::Vector3f p =
+        k.backProject(d.rect.x + 0.5f * d.rect.width, d.rect.y + 0.5f * d.rect.height, *z);
+    found.push_back(makeDetection(DetectorLayer::kHaar, d.neighbours, p, d.rect, -1));
+  }
+}
+
+std::vector<PersonDetection> PersonDetector::suppress(std::vector<PersonDetection> found) const {
+  // Classifier layers before depth-only ones, then by confidence; a detection closer than
+  // nms_ground_distance on the floor to a kept one is the same person.
+  std::stable_sort(found.begin(), found.end(), [](const auto& a, const auto& b) {
+    const bool ca = a.layer != DetectorLayer::kDepth, cb = b.layer != DetectorLayer::kDepth;
+    return ca != cb ? ca : a.confidence > b.confidence;
+  });
+  std::vector<PersonDetection> kept;
+  for (const PersonDetection& d : found) {
+    const bool dup = std::any_of(kept.begin(), kept.end(), [&](const PersonDetection& e) {
+      return (d.position_base - e.position_base).head<2>().norm() < params_.nms_ground_distance;
+    });
+    if (!dup) kept.push_back(d);
+  }
+  return kept;
+}
+
 PersonDetectionResult PersonDetector::detect(
     const cv::Mat& bgr, const cv::Mat& depth, const CameraIntrinsics& k,
     const std::optional<Eigen::Isometry3f>& T_base_camera, uint64_t frame_id) {
+  if (bgr.type() != CV_8UC3 || bgr.size() != depth.size()) {
+    throw std::invalid_argument("PersonDetector::detect needs a CV_8UC3 image of the depth "
+                                "image's size (registered RGB-D)");
+  }
   const auto t_start = Clock::now();
   PersonDetectionResult out;
   segmentDepth(depth, k, params_.segmentation, T_base_camera, seg_);
@@ -98,109 +190,39 @@ PersonDetectionResult PersonDetector::detect(
   out.blobs = filterBlobs(seg_, params_.filter);
   out.timings.filter = msSince(t0);
 
-  const Eigen::Isometry3f T =
-      T_base_camera ? *T_base_camera
-                    : (seg_.floor.valid() ? mountingFromFloor(seg_.floor.plane)
-                                          : mountingTransform(0.0f, 0.0f));
-  const Eigen::Vector3f axis = T.linear().col(2);
-  const CameraMount2D mount{T.translation().x(), T.translation().y(),
-                            std::atan2(axis.y(), axis.x())};
-  const auto make = [&](DetectorLayer layer, double conf, const Eigen::Vector3f& p_cam,
-                        const cv::Rect& bbox, int blob) {
-    PersonDetection d;
-    d.layer = layer;
-    d.confidence = conf;
-    d.position_camera = p_cam;
-    const Eigen::Vector3f ground =
-        seg_.floor.valid() ? Eigen::Vector3f(p_cam - seg_.floor.plane.height(p_cam) *
-                                                         seg_.floor.plane.normal)
-                           : p_cam;
-    d.position_base = T * ground;
-    d.position_base.z() = 0.0f;
-    d.covariance.setZero();
-    d.covariance.topLeftCorner<2, 2>() = measurementCovariance(
-        d.position_base.head<2>().cast<double>(), mount, params_.noise);
-    d.covariance(2, 2) = 1e4;  // height is not measured (msg: unset > 9999)
-    d.bbox = bbox;
-    d.blob = blob;
-    return d;
-  };
+  T_base_camera_ = T_base_camera ? *T_base_camera
+                                 : (seg_.floor.valid() ? mountingFromFloor(seg_.floor.plane)
+                                                       : mountingTransform(0.0f, 0.0f));
+  const Eigen::Vector3f axis = T_base_camera_.linear().col(2);
+  mount_ = CameraMount2D{T_base_camera_.translation().x(), T_base_camera_.translation().y(),
+                         std::atan2(axis.y(), axis.x())};
 
   t0 = Clock::now();
   std::vector<PersonDetection> found;
-  std::vector<cv::Rect> haar_regions;
   for (size_t i = 0; i < out.blobs.accepted.size(); ++i) {
     const Blob& b = out.blobs.accepted[i];
     const auto hit = hog_.classify(bgr, personWindow(b, seg_.floor, k, params_));
-    HogHit h = hit.value_or(HogHit{-std::numeric_limits<double>::infinity(), {}, false});
-    out.hog.push_back(h);
-    if (h.person) {
-      found.push_back(make(DetectorLayer::kHog, h.score, b.centroid, b.bbox, static_cast<int>(i)));
-    } else if (b.centroid.z() <= params_.haar_max_depth) {
-      haar_regions.push_back(padded(b.bbox, params_.haar_region_pad));
+    out.hog.push_back(hit.value_or(HogHit{-std::numeric_limits<double>::infinity(), {}, false}));
+    if (out.hog.back().person) {
+      found.push_back(makeDetection(DetectorLayer::kHog, out.hog.back().score, b.centroid, b.bbox,
+                                    static_cast<int>(i)));
     }
   }
   out.timings.hog = msSince(t0);
 
   t0 = Clock::now();
-  if (haar_) {
-    const bool hog_found = !found.empty();
-    if (!hog_found) {
-      std::vector<const RejectedBlob*> cands;
-      for (const RejectedBlob& r : out.blobs.rejected) {
-        if (mayHidePerson(r.reason) && r.blob.centroid.z() <= params_.haar_max_depth) {
-          cands.push_back(&r);
-        }
-      }
-      std::sort(cands.begin(), cands.end(), [](const RejectedBlob* a, const RejectedBlob* b) {
-        return a->blob.centroid.z() < b->blob.centroid.z();
-      });
-      for (const RejectedBlob* r : cands) haar_regions.push_back(padded(r->blob.bbox, params_.haar_region_pad));
-      if (static_cast<int>(haar_regions.size()) > params_.haar_max_regions) {
-        haar_regions.resize(params_.haar_max_regions);
-      }
-      if (!haar_regions.empty()) {
-        haar_->submit(makeHaarRequest(frame_id, bgr, haar_regions));
-        out.haar_requested = true;
-      }
-    }
-    // Polled every frame so that a stale result never outlives the frame it was for.
-    const auto res = haar_->pollFresh(frame_id);
-    if (res && !hog_found) {
-      out.haar_frame = res->frame_id;
-      for (const HaarDetection& d : res->detections) {
-        const auto z = upperBodyDepth(depth, d.rect);
-        if (!z) continue;
-        const float width_m = d.rect.width * *z / k.fx;
-        if (width_m < params_.haar_min_width_m || width_m > params_.haar_max_width_m) continue;
-        const Eigen::Vector3f p = k.backProject(d.rect.x + 0.5f * d.rect.width,
-                                                d.rect.y + 0.5f * d.rect.height, *z);
-        found.push_back(make(DetectorLayer::kHaar, d.neighbours, p, d.rect, -1));
-      }
-    }
-  }
+  if (haar_) haarLayer(bgr, depth, k, frame_id, found, out);
   out.timings.haar = msSince(t0);
 
   if (params_.emit_depth_only) {
     for (size_t i = 0; i < out.blobs.accepted.size(); ++i) {
       if (out.hog[i].person) continue;
       const Blob& b = out.blobs.accepted[i];
-      found.push_back(make(DetectorLayer::kDepth, out.hog[i].score, b.centroid, b.bbox,
-                           static_cast<int>(i)));
+      found.push_back(makeDetection(DetectorLayer::kDepth, out.hog[i].score, b.centroid, b.bbox,
+                                    static_cast<int>(i)));
     }
   }
-
-  // NMS on the floor: classifier layers before depth-only, then by confidence within one.
-  std::stable_sort(found.begin(), found.end(), [](const PersonDetection& a, const PersonDetection& b) {
-    const bool ca = a.layer != DetectorLayer::kDepth, cb = b.layer != DetectorLayer::kDepth;
-    return ca != cb ? ca : a.confidence > b.confidence;
-  });
-  for (const PersonDetection& d : found) {
-    const bool dup = std::any_of(out.persons.begin(), out.persons.end(), [&](const PersonDetection& e) {
-      return (d.position_base - e.position_base).head<2>().norm() < params_.nms_ground_distance;
-    });
-    if (!dup) out.persons.push_back(d);
-  }
+  out.persons = suppress(std::move(found));
   out.timings.total = msSince(t_start);
   return out;
 }

@@ -31,7 +31,12 @@ class BlobFilterNodelet : public nodelet::Nodelet {
   void onInit() override {
     ros::NodeHandle& nh = getNodeHandle();
     ros::NodeHandle& pnh = getPrivateNodeHandle();
-    params_ = loadBlobFilterParams(pnh);
+    try {
+      params_ = loadBlobFilterParams(NodeHandleParams(pnh));
+    } catch (const std::exception& e) {
+      NODELET_ERROR("%s; using the default filter limits", e.what());
+      params_ = BlobFilterParams{};
+    }
     camera_.init(nh, pnh, getName());
     accepted_pub_ = nh.advertise<DepthBlobArray>("blobs_accepted", 5);
     rejected_pub_ = nh.advertise<DepthBlobArray>("blobs_rejected", 5);

@@ -11,28 +11,14 @@ namespace pdt {
 
 void CameraContext::init(ros::NodeHandle& nh, ros::NodeHandle& pnh, const std::string& log_name) {
   log_name_ = log_name;
-  pnh.param("base_frame", base_frame_, base_frame_);
-  pnh.param("mounting_source", mounting_source_, mounting_source_);
-  double fx = fallback_.fx, fy = fallback_.fy, cx = fallback_.cx, cy = fallback_.cy;
-  pnh.param("fallback_fx", fx, fx);
-  pnh.param("fallback_fy", fy, fy);
-  pnh.param("fallback_cx", cx, cx);
-  pnh.param("fallback_cy", cy, cy);
-  fallback_.fx = static_cast<float>(fx);
-  fallback_.fy = static_cast<float>(fy);
-  fallback_.cx = static_cast<float>(cx);
-  fallback_.cy = static_cast<float>(cy);
-  pnh.param("mount_x", mount_x_, mount_x_);
-  pnh.param("mount_y", mount_y_, mount_y_);
-  pnh.param("mount_height", mount_height_, mount_height_);
-  pnh.param("mount_tilt_deg", mount_tilt_deg_, mount_tilt_deg_);
-  if (mounting_source_ != "tf" && mounting_source_ != "params" && mounting_source_ != "none") {
-    ROS_ERROR("[%s] mounting_source '%s' is not tf, params or none; using params",
-              log_name_.c_str(), mounting_source_.c_str());
-    mounting_source_ = "params";
+  try {
+    config_ = loadCameraConfig(NodeHandleParams(pnh));
+  } catch (const std::exception& e) {
+    ROS_ERROR("[%s] %s; using the default camera configuration", log_name_.c_str(), e.what());
+    config_ = CameraConfig{};
   }
   info_sub_ = nh.subscribe("camera_info", 1, &CameraContext::onCameraInfo, this);
-  if (mounting_source_ == "tf") {
+  if (config_.mounting_source == "tf") {
     tf_buffer_ = std::make_unique<tf2_ros::Buffer>();
     tf_listener_ = std::make_unique<tf2_ros::TransformListener>(*tf_buffer_, nh);
   }
@@ -58,11 +44,11 @@ CameraIntrinsics CameraContext::intrinsics(uint32_t width, uint32_t height) {
     }
   } else if (!warned_fallback_) {
     ROS_WARN("[%s] no camera_info on %s yet; using fallback intrinsics fx=%.1f fy=%.1f "
-             "cx=%.1f cy=%.1f", log_name_.c_str(), info_sub_.getTopic().c_str(), fallback_.fx,
-             fallback_.fy, fallback_.cx, fallback_.cy);
+             "cx=%.1f cy=%.1f", log_name_.c_str(), info_sub_.getTopic().c_str(), config_.fallback.fx,
+             config_.fallback.fy, config_.fallback.cx, config_.fallback.cy);
     warned_fallback_ = true;
   }
-  CameraIntrinsics k = fallback_;
+  CameraIntrinsics k = config_.fallback;
   if (width != 640 || height != 480) {  // the fallback is for 640x480; scale it
     k.fx *= width / 640.0f;
     k.cx = (k.cx + 0.5f) * width / 640.0f - 0.5f;
@@ -72,29 +58,21 @@ CameraIntrinsics CameraContext::intrinsics(uint32_t width, uint32_t height) {
   return k;
 }
 
-Eigen::Isometry3f CameraContext::configuredMounting() const {
-  Eigen::Isometry3f T = mountingTransform(static_cast<float>(mount_height_),
-                                          static_cast<float>(mount_tilt_deg_ * M_PI / 180.0));
-  T.translation().x() = static_cast<float>(mount_x_);
-  T.translation().y() = static_cast<float>(mount_y_);
-  return T;
-}
-
 std::optional<Eigen::Isometry3f> CameraContext::mounting(const std_msgs::Header& header) {
-  if (mounting_source_ == "none") return std::nullopt;
-  if (mounting_source_ == "tf" && tf_buffer_) {
+  if (config_.mounting_source == "none") return std::nullopt;
+  if (config_.mounting_source == "tf" && tf_buffer_) {
     try {
       // The camera is rigidly mounted: the latest transform is as good as the stamped one
       // and does not fail when tf_static arrived after the first image.
-      const auto tf = tf_buffer_->lookupTransform(base_frame_, header.frame_id, ros::Time(0));
+      const auto tf = tf_buffer_->lookupTransform(config_.base_frame, header.frame_id, ros::Time(0));
       return tf2::transformToEigen(tf).cast<float>();
     } catch (const std::exception& e) {
       ROS_WARN_THROTTLE(10.0, "[%s] no tf %s <- %s (%s); using the configured mounting",
-                        log_name_.c_str(), base_frame_.c_str(), header.frame_id.c_str(),
+                        log_name_.c_str(), config_.base_frame.c_str(), header.frame_id.c_str(),
                         e.what());
     }
   }
-  return configuredMounting();
+  return config_.mounting();
 }
 
 }  // namespace pdt

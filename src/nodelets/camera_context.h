@@ -15,6 +15,7 @@
 #include <optional>
 #include <string>
 
+#include "param_loading.h"
 #include "pdt/core/camera.h"
 
 namespace pdt {
@@ -32,17 +33,13 @@ class CameraContext {
   // "none" (the floor is then estimated from the depth image alone).
   std::optional<Eigen::Isometry3f> mounting(const std_msgs::Header& header);
 
-  const std::string& baseFrame() const { return base_frame_; }
+  const std::string& baseFrame() const { return config_.base_frame; }
 
  private:
   void onCameraInfo(const sensor_msgs::CameraInfoConstPtr& info);
-  Eigen::Isometry3f configuredMounting() const;
 
   std::string log_name_;
-  std::string base_frame_ = "base_link";
-  std::string mounting_source_ = "tf";  // tf | params | none
-  CameraIntrinsics fallback_;
-  double mount_x_ = 0.10, mount_y_ = 0.0, mount_height_ = 1.10, mount_tilt_deg_ = 10.0;
+  CameraConfig config_;
   std::mutex mutex_;
   sensor_msgs::CameraInfoConstPtr info_;
   bool warned_fallback_ = false;

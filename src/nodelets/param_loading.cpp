@@ -1,25 +1,41 @@
 #include "param_loading.h"
 
+#include <cmath>
 #include <stdexcept>
-#include <string>
 
 namespace pdt {
 
-namespace {
-
-// ros::NodeHandle::param has no float overload; YAML numbers are doubles.
-void readFloat(const ros::NodeHandle& nh, const std::string& key, float& value) {
-  double v = value;
-  nh.param(key, v, v);
-  value = static_cast<float>(v);
+Eigen::Isometry3f CameraConfig::mounting() const {
+  Eigen::Isometry3f T = mountingTransform(static_cast<float>(mount_height),
+                                          static_cast<float>(mount_tilt_deg * M_PI / 180.0));
+  T.translation().x() = static_cast<float>(mount_x);
+  T.translation().y() = static_cast<float>(mount_y);
+  return T;
 }
 
-}  // namespace
+CameraConfig loadCameraConfig(const ParamReader& r) {
+  CameraConfig c;
+  r.get("base_frame", c.base_frame);
+  r.get("mounting_source", c.mounting_source);
+  if (c.mounting_source != "tf" && c.mounting_source != "params" && c.mounting_source != "none") {
+    throw std::invalid_argument("mounting_source '" + c.mounting_source +
+                                "' is not tf, params or none");
+  }
+  r.get("fallback_fx", c.fallback.fx);
+  r.get("fallback_fy", c.fallback.fy);
+  r.get("fallback_cx", c.fallback.cx);
+  r.get("fallback_cy", c.fallback.cy);
+  r.get("mount_x", c.mount_x);
+  r.get("mount_y", c.mount_y);
+  r.get("mount_height", c.mount_height);
+  r.get("mount_tilt_deg", c.mount_tilt_deg);
+  return c;
+}
 
-SegmentationParams loadSegmentationParams(const ros::NodeHandle& pnh) {
+SegmentationParams loadSegmentationParams(const ParamReader& r) {
   SegmentationParams p;
   std::string mode = "robust";
-  pnh.param("mode", mode, mode);
+  r.get("mode", mode);
   if (mode == "paper") {
     p.mode = SegmentationMode::kPaper;
   } else if (mode == "robust") {
@@ -27,45 +43,96 @@ SegmentationParams loadSegmentationParams(const ros::NodeHandle& pnh) {
   } else {
     throw std::invalid_argument("segmentation mode '" + mode + "' is not paper or robust");
   }
-  pnh.param("downsample", p.downsample, p.downsample);
-  pnh.param("min_region_pixels", p.min_region_pixels, p.min_region_pixels);
-  readFloat(pnh, "paper/static_threshold", p.paper.static_threshold);
-  pnh.param("paper/tiles_x", p.paper.tiles_x, p.paper.tiles_x);
-  pnh.param("paper/tiles_y", p.paper.tiles_y, p.paper.tiles_y);
-  pnh.param("paper/levels", p.paper.levels, p.paper.levels);
-  readFloat(pnh, "paper/min_class_entropy", p.paper.min_class_entropy);
-  readFloat(pnh, "robust/max_depth", p.robust.max_depth);
-  readFloat(pnh, "robust/edge_k", p.robust.edge_k);
-  readFloat(pnh, "robust/edge_c", p.robust.edge_c);
-  readFloat(pnh, "robust/floor_margin", p.robust.floor_margin);
-  readFloat(pnh, "robust/floor_sigmas", p.robust.floor_sigmas);
-  pnh.param("robust/walls/enabled", p.robust.walls.enabled, p.robust.walls.enabled);
-  pnh.param("robust/walls/max_walls", p.robust.walls.max_walls, p.robust.walls.max_walls);
-  readFloat(pnh, "robust/walls/min_area", p.robust.walls.min_area);
-  readFloat(pnh, "robust/walls/min_width", p.robust.walls.min_width);
-  readFloat(pnh, "robust/walls/min_height", p.robust.walls.min_height);
-  pnh.param("floor/estimate", p.floor.estimate, p.floor.estimate);
-  readFloat(pnh, "floor/prior_max_angle_deg", p.floor.prior_max_angle_deg);
-  readFloat(pnh, "floor/prior_max_offset", p.floor.prior_max_offset);
+  r.get("downsample", p.downsample);
+  r.get("min_region_pixels", p.min_region_pixels);
+  r.get("paper/static_threshold", p.paper.static_threshold);
+  r.get("paper/tiles_x", p.paper.tiles_x);
+  r.get("paper/tiles_y", p.paper.tiles_y);
+  r.get("paper/levels", p.paper.levels);
+  r.get("paper/min_class_entropy", p.paper.min_class_entropy);
+  r.get("robust/max_depth", p.robust.max_depth);
+  r.get("robust/edge_k", p.robust.edge_k);
+  r.get("robust/edge_c", p.robust.edge_c);
+  r.get("robust/floor_margin", p.robust.floor_margin);
+  r.get("robust/floor_sigmas", p.robust.floor_sigmas);
+  r.get("robust/walls/enabled", p.robust.walls.enabled);
+  r.get("robust/walls/max_walls", p.robust.walls.max_walls);
+  r.get("robust/walls/min_area", p.robust.walls.min_area);
+  r.get("robust/walls/min_width", p.robust.walls.min_width);
+  r.get("robust/walls/min_height", p.robust.walls.min_height);
+  r.get("floor/estimate", p.floor.estimate);
+  r.get("floor/prior_max_angle_deg", p.floor.prior_max_angle_deg);
+  r.get("floor/prior_max_offset", p.floor.prior_max_offset);
   return p;
 }
 
-BlobFilterParams loadBlobFilterParams(const ros::NodeHandle& pnh) {
+BlobFilterParams loadBlobFilterParams(const ParamReader& r) {
   BlobFilterParams p;
-  readFloat(pnh, "max_distance", p.max_distance);
-  readFloat(pnh, "min_area", p.min_area);
-  readFloat(pnh, "min_height", p.min_height);
-  readFloat(pnh, "max_height", p.max_height);
-  readFloat(pnh, "min_width", p.min_width);
-  readFloat(pnh, "max_width", p.max_width);
-  readFloat(pnh, "split_width", p.split_width);
-  readFloat(pnh, "max_group_width", p.max_group_width);
-  readFloat(pnh, "min_top_height", p.min_top_height);
-  readFloat(pnh, "max_top_height", p.max_top_height);
-  readFloat(pnh, "min_aspect", p.min_aspect);
-  readFloat(pnh, "split_bin", p.split_bin);
-  readFloat(pnh, "split_min_separation", p.split_min_separation);
-  readFloat(pnh, "split_min_prominence", p.split_min_prominence);
+  r.get("max_distance", p.max_distance);
+  r.get("min_area", p.min_area);
+  r.get("min_height", p.min_height);
+  r.get("max_height", p.max_height);
+  r.get("min_width", p.min_width);
+  r.get("max_width", p.max_width);
+  r.get("split_width", p.split_width);
+  r.get("max_group_width", p.max_group_width);
+  r.get("min_top_height", p.min_top_height);
+  r.get("max_top_height", p.max_top_height);
+  r.get("min_aspect", p.min_aspect);
+  r.get("split_bin", p.split_bin);
+  r.get("split_min_separation", p.split_min_separation);
+  r.get("split_min_prominence", p.split_min_prominence);
+  return p;
+}
+
+TrackerParams loadTrackerParams(const ParamReader& r) {
+  TrackerParams p;
+  std::string mode = "global";
+  r.get("association_mode", mode);
+  if (mode == "paper") {
+    p.association.mode = AssociationMode::kPaper;
+  } else if (mode == "global") {
+    p.association.mode = AssociationMode::kGlobal;
+  } else {
+    throw std::invalid_argument("association_mode '" + mode + "' is not paper or global");
+  }
+  AssociationParams& a = p.association;
+  r.get("max_distance", a.max_distance);
+  r.get("size_gate", a.size_gate);
+  r.get("paper_gate_base", a.paper_gate_base);
+  r.get("paper_max_speed", a.paper_max_speed);
+  r.get("chi2_gate", a.chi2_gate);
+  r.get("size_weight", a.size_weight);
+  r.get("model_rate", a.model_rate);
+  LifecycleParams& l = p.lifecycle;
+  r.get("confirm_hits", l.confirm_hits);
+  r.get("confirm_window", l.confirm_window);
+  r.get("tentative_timeout", l.tentative_timeout);
+  r.get("confirmed_timeout", l.confirmed_timeout);
+  r.get("reid_window", l.reid_window);
+  r.get("coast_velocity_tau", l.coast_velocity_tau);
+  r.get("duplicate_distance", l.duplicate_distance);
+  r.get("sigma_a", p.motion.sigma_a);
+  r.get("initial_sigma_v", p.motion.initial_sigma_v);
+  r.get("max_speed", p.motion.max_speed);
+  r.get("depth_noise_coeff", p.measurement.depth_coeff);
+  r.get("lateral_noise_base", p.measurement.lateral_base);
+  r.get("lateral_noise_per_m", p.measurement.lateral_per_m);
+  r.get("body_noise", p.measurement.body);
+  FieldOfView& f = p.fov;
+  double yaw_deg = f.mount.yaw * 180.0 / M_PI;
+  r.get("camera_x", f.mount.x);
+  r.get("camera_y", f.mount.y);
+  r.get("camera_yaw_deg", yaw_deg);
+  f.mount.yaw = yaw_deg * M_PI / 180.0;
+  r.get("fov_half_angle_deg", f.half_angle_deg);
+  r.get("fov_min_range", f.min_range);
+  r.get("fov_max_range", f.max_range);
+  r.get("fov_margin_deg", f.margin_deg);
+  r.get("fov_margin_range", f.margin_range);
+  r.get("ego_motion", p.ego_motion);
+  r.get("odometry_noise", p.odometry_noise_enabled);
+  r.get("use_detection_covariance", p.use_detection_covariance);
   return p;
 }
 

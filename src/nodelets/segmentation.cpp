@@ -27,7 +27,7 @@ class SegmentationNodelet : public nodelet::Nodelet {
     ros::NodeHandle& nh = getNodeHandle();
     ros::NodeHandle& pnh = getPrivateNodeHandle();
     try {
-      params_ = loadSegmentationParams(pnh);
+      params_ = loadSegmentationParams(NodeHandleParams(pnh));
     } catch (const std::exception& e) {
       NODELET_ERROR("%s; using the robust defaults", e.what());
       params_ = SegmentationParams{};

@@ -20,6 +20,7 @@
 #include "pdt/MBOTpersonGTData.h"
 #include "pdt/TrackedPersonArray.h"
 #include "pdt/core/tracker.h"
+#include "param_loading.h"
 #include "tracker_msgs.h"
 
 namespace pdt {
@@ -45,49 +46,12 @@ class TrackerNodelet : public nodelet::Nodelet {
     ros::NodeHandle& nh = getNodeHandle();
     ros::NodeHandle& pnh = getPrivateNodeHandle();
     TrackerParams p;
-    std::string mode = "global";
-    pnh.param("association_mode", mode, mode);
-    p.association.mode = mode == "paper" ? AssociationMode::kPaper : AssociationMode::kGlobal;
-    if (mode != "paper" && mode != "global") {
-      NODELET_ERROR("association_mode '%s' unknown (paper | global); using global", mode.c_str());
+    try {
+      p = loadTrackerParams(NodeHandleParams(pnh));
+    } catch (const std::exception& e) {
+      NODELET_ERROR("%s; using the default tracker parameters", e.what());
+      p = TrackerParams{};
     }
-    AssociationParams& a = p.association;
-    pnh.param("max_distance", a.max_distance, a.max_distance);
-    pnh.param("size_gate", a.size_gate, a.size_gate);
-    pnh.param("paper_gate_base", a.paper_gate_base, a.paper_gate_base);
-    pnh.param("paper_max_speed", a.paper_max_speed, a.paper_max_speed);
-    pnh.param("chi2_gate", a.chi2_gate, a.chi2_gate);
-    pnh.param("size_weight", a.size_weight, a.size_weight);
-    pnh.param("model_rate", a.model_rate, a.model_rate);
-    LifecycleParams& l = p.lifecycle;
-    pnh.param("confirm_hits", l.confirm_hits, l.confirm_hits);
-    pnh.param("confirm_window", l.confirm_window, l.confirm_window);
-    pnh.param("tentative_timeout", l.tentative_timeout, l.tentative_timeout);
-    pnh.param("confirmed_timeout", l.confirmed_timeout, l.confirmed_timeout);
-    pnh.param("reid_window", l.reid_window, l.reid_window);
-    pnh.param("coast_velocity_tau", l.coast_velocity_tau, l.coast_velocity_tau);
-    pnh.param("duplicate_distance", l.duplicate_distance, l.duplicate_distance);
-    pnh.param("sigma_a", p.motion.sigma_a, p.motion.sigma_a);
-    pnh.param("initial_sigma_v", p.motion.initial_sigma_v, p.motion.initial_sigma_v);
-    pnh.param("max_speed", p.motion.max_speed, p.motion.max_speed);
-    pnh.param("depth_noise_coeff", p.measurement.depth_coeff, p.measurement.depth_coeff);
-    pnh.param("lateral_noise_base", p.measurement.lateral_base, p.measurement.lateral_base);
-    pnh.param("lateral_noise_per_m", p.measurement.lateral_per_m, p.measurement.lateral_per_m);
-    pnh.param("body_noise", p.measurement.body, p.measurement.body);
-    FieldOfView& f = p.fov;
-    double yaw_deg = 0.0;
-    pnh.param("camera_x", f.mount.x, f.mount.x);
-    pnh.param("camera_y", f.mount.y, f.mount.y);
-    pnh.param("camera_yaw_deg", yaw_deg, yaw_deg);
-    f.mount.yaw = yaw_deg * M_PI / 180.0;
-    pnh.param("fov_half_angle_deg", f.half_angle_deg, f.half_angle_deg);
-    pnh.param("fov_min_range", f.min_range, f.min_range);
-    pnh.param("fov_max_range", f.max_range, f.max_range);
-    pnh.param("fov_margin_deg", f.margin_deg, f.margin_deg);
-    pnh.param("fov_margin_range", f.margin_range, f.margin_range);
-    pnh.param("ego_motion", p.ego_motion, p.ego_motion);
-    pnh.param("odometry_noise", p.odometry_noise_enabled, p.odometry_noise_enabled);
-    pnh.param("use_detection_covariance", p.use_detection_covariance, p.use_detection_covariance);
     tracker_ = std::make_unique<Tracker>(p);
 
     pnh.param("base_frame", base_frame_, std::string("base_link"));

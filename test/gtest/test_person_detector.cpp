@@ -4,6 +4,7 @@
 
 #include <atomic>
 #include <cstdio>
+#include <future>
 #include <chrono>
 #include <string>
 #include <thread>
@@ -22,10 +23,18 @@ const char* layerName(pdt::DetectorLayer l) {
   return l == pdt::DetectorLayer::kHog ? "HOG" : l == pdt::DetectorLayer::kHaar ? "HAAR" : "DEPTH";
 }
 
+// Repository root from this file's path (CMake compiles tests with absolute paths).
+std::string repoFile(const std::string& rel) {
+  const std::string here = __FILE__;
+  return here.substr(0, here.rfind("/test/gtest/")) + "/" + rel;
+}
+
 // Deterministic offline configuration: the Haar fallback runs in the caller's thread.
-pdt::PersonDetectorParams offlineParams() {
+pdt::PersonDetectorParams offlineParams(pdt::HogModel model = pdt::HogModel::kOpenCvDefault) {
   pdt::PersonDetectorParams p;
   p.haar.asynchronous = false;
+  p.hog.model = model;
+  p.hog.model_path = repoFile("models/hog_svm_pdt.yml");
   return p;
 }
 
@@ -54,9 +63,13 @@ class RealFrames : public ::testing::Test {
   pdt_test::PcdFrame frame_;
 };
 
-TEST_F(RealFrames, FivePeopleExactlyFiveDetections) {
+// The two shipped configurations: OpenCV's default model alone, and with our model (kBoth).
+class RealFramesModels : public RealFrames,
+                         public ::testing::WithParamInterface<pdt::HogModel> {};
+
+TEST_P(RealFramesModels, FivePeopleExactlyFiveDetections) {
   if (!load("five_people.pcd")) GTEST_SKIP() << "five_people.pcd not found (PDT_SHARED_DATA)";
-  pdt::PersonDetector det(offlineParams());
+  pdt::PersonDetector det(offlineParams(GetParam()));
   const auto res = run(det);
   EXPECT_EQ(res.persons.size(), 5u);
   std::vector<bool> taken(res.persons.size(), false);
@@ -76,11 +89,18 @@ TEST_F(RealFrames, FivePeopleExactlyFiveDetections) {
   }
 }
 
-TEST_F(RealFrames, DeskSceneNoDetection) {
+TEST_P(RealFramesModels, DeskSceneNoDetection) {
   if (!load("no_people_desk.pcd")) GTEST_SKIP() << "no_people_desk.pcd not found";
-  pdt::PersonDetector det(offlineParams());
+  pdt::PersonDetector det(offlineParams(GetParam()));
   EXPECT_TRUE(run(det).persons.empty());
 }
+
+INSTANTIATE_TEST_SUITE_P(Shipped, RealFramesModels,
+                         ::testing::Values(pdt::HogModel::kOpenCvDefault, pdt::HogModel::kBoth),
+                         [](const auto& info) {
+                           return info.param == pdt::HogModel::kBoth ? "OursAndDefault"
+                                                                     : "OpenCvDefault";
+                         });
 
 TEST_F(RealFrames, GroundPointsOnTheFloorAndCovariancesSet) {
   if (!load("five_people.pcd")) GTEST_SKIP() << "five_people.pcd not found";
@@ -133,8 +153,12 @@ TEST_F(RealFrames, HaarOnlyWhenHogFindsNobody) {
 TEST_F(RealFrames, AsyncHaarResultUsedOnTheNextFrame) {
   if (!load("five_people.pcd")) GTEST_SKIP() << "five_people.pcd not found";
   std::atomic<int> calls{0};
-  // An upper body over the leftmost person, whatever the frame.
-  const pdt::HaarDetectFn fake = [&](const pdt::HaarRequest&) {
+  std::promise<void> gate, gate1;
+  std::shared_future<void> open = gate.get_future().share(), open1 = gate1.get_future().share();
+  // An upper body over the leftmost person. Frame 1's answer is held back until frame 1 is
+  // done, later requests until the end: frame 2 can only see frame 1's answer.
+  const pdt::HaarDetectFn fake = [&](const pdt::HaarRequest& r) {
+    (r.frame_id > 1 ? open : open1).wait();
     ++calls;
     pdt::HaarDetection d;
     d.rect = cv::Rect(40, 80, 120, 150);
@@ -144,8 +168,14 @@ TEST_F(RealFrames, AsyncHaarResultUsedOnTheNextFrame) {
   pdt::PersonDetectorParams p;  // asynchronous (the default), latency 1 frame
   p.hog.hit_threshold = 1e9;
   pdt::PersonDetector det(p, fake);
+  struct Opener {  // destroyed before `det`, so the worker is never left waiting
+    std::promise<void>& g;
+    ~Opener() { g.set_value(); }
+  } opener{gate};
   const auto first = run(det, 1);
   EXPECT_TRUE(first.haar_requested);
+  EXPECT_FALSE(first.haar_frame.has_value());
+  gate1.set_value();
   for (int i = 0; i < 500 && calls < 1; ++i) {
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
@@ -154,7 +184,7 @@ TEST_F(RealFrames, AsyncHaarResultUsedOnTheNextFrame) {
   ASSERT_EQ(second.haar_frame, std::optional<uint64_t>(1));
   ASSERT_EQ(second.persons.size(), 1u);
   EXPECT_EQ(second.persons[0].layer, pdt::DetectorLayer::kHaar);
-  EXPECT_LT((second.persons[0].position_camera - kFivePeople[0]).head<1>().norm(), 0.3f);
+  EXPECT_NEAR(second.persons[0].position_camera.x(), kFivePeople[0].x(), 0.3f);
   EXPECT_NEAR(second.persons[0].position_camera.z(), kFivePeople[0].z(), 0.3f);
 }
 

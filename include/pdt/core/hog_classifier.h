@@ -16,11 +16,13 @@ namespace pdt {
 enum class HogModel {
   kOpenCvDefault,  // cv::HOGDescriptor::getDefaultPeopleDetector (Dalal-Triggs, INRIA)
   kFile,           // our linear SVM (scripts/train_hog_svm.py), loaded from model_path
+  kBoth,           // either fires: our model (synthetic-trained, partial bodies) or the
+                   // default (real INRIA people); the score is the larger margin
 };
 
 struct HogParams {
   HogModel model = HogModel::kOpenCvDefault;
-  std::string model_path;        // YAML from train_hog_svm.py (used when model == kFile)
+  std::string model_path;        // YAML from train_hog_svm.py (kFile, kBoth)
   double hit_threshold = 0.0;    // SVM margin above which a window is a person (default 0)
   // Body scales tried, as factors on the expected pixel height (default 0.9, 1.0, 1.1):
   // the height estimate from the blob's top and the floor is good to ~10%.
@@ -28,8 +30,10 @@ struct HogParams {
   std::vector<float> scales{1.0f, 0.9f, 1.1f};
   bool stop_at_first_hit = true;  // (default true)
   // Window positions searched each side of the expected spot, in block strides (8 window
-  // px). 2 covers the centroid's shift when an arm or a bag is segmented with the body.
-  int search_strides = 2;
+  // px). Default 0: measured on synthetic validation frames, +-2 strides let the window of
+  // a background strip between two people slide onto one of them (FP 79 -> 8 at 0, same
+  // recall); the blob already says where the body is.
+  int search_strides = 0;
   // Layout of a person in the window (both models): INRIA-style 16 px margins on 128 rows.
   float top_margin = 16.0f;      // window px above the head (default 16)
   float body_height = 96.0f;     // window px from head top to feet (default 96)
@@ -66,12 +70,12 @@ class HogClassifier {
   // Best window around `w` over all scales; nullopt if no window fits the image at all.
   std::optional<HogHit> classify(const cv::Mat& bgr, const PersonWindow& w) const;
 
-  const cv::HOGDescriptor& descriptor() const { return hog_; }
+  const cv::HOGDescriptor& descriptor() const { return hogs_.front(); }
   const HogParams& params() const { return params_; }
 
  private:
   HogParams params_;
-  cv::HOGDescriptor hog_;
+  std::vector<cv::HOGDescriptor> hogs_;  // same window size; all scored on one crop
 };
 
 // Loads a detector saved by train_hog_svm.py into `hog` (window size, detector vector).

@@ -93,10 +93,23 @@ class PersonDetector {
   const PersonDetectorParams& params() const { return params_; }
 
  private:
+  PersonDetection makeDetection(DetectorLayer layer, double confidence,
+                                const Eigen::Vector3f& p_cam, const cv::Rect& bbox,
+                                int blob) const;
+  // Regions the fallback looks at: accepted blobs HOG turned down, then rejected blobs that
+  // may hide a person, nearest first, within haar_max_depth, at most haar_max_regions.
+  std::vector<cv::Rect> haarRegions(const PersonDetectionResult& res) const;
+  void haarLayer(const cv::Mat& bgr, const cv::Mat& depth, const CameraIntrinsics& k,
+                 uint64_t frame_id, std::vector<PersonDetection>& found,
+                 PersonDetectionResult& out);
+  std::vector<PersonDetection> suppress(std::vector<PersonDetection> found) const;
+
   PersonDetectorParams params_;
   HogClassifier hog_;
   std::unique_ptr<HaarFallback> haar_;
   SegmentationResult seg_;  // buffers reused across frames
+  Eigen::Isometry3f T_base_camera_ = Eigen::Isometry3f::Identity();  // of the current frame
+  CameraMount2D mount_;
 };
 
 // Where a person standing in `blob` would appear (see HogClassifier), from the floor.

@@ -1,0 +1,134 @@
+"""Read one offline-runner output folder (format: doc/runner_output.md).
+
+A folder holds frames.csv, detections.csv, tracks.csv, timings.csv and run.json. Only
+frames.csv is required; a missing detections/tracks/timings file reads as empty (a run of a
+detector-only variant, or a run that crashed before writing it). Empty cells read as NaN.
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import pandas as pd
+
+COLUMNS = {
+    "frames": ["frame", "stamp_ns", "odom_x", "odom_y", "odom_yaw", "odom_valid", "n_blobs",
+               "n_accepted", "n_detections", "n_tracks", "haar_requested"],
+    "detections": ["frame", "stamp_ns", "det", "layer", "confidence", "x", "y", "z", "cam_x",
+                   "cam_y", "cam_z", "bbox_x", "bbox_y", "bbox_w", "bbox_h"],
+    "tracks": ["frame", "stamp_ns", "track_id", "state", "x", "y", "vx", "vy", "var_x", "var_y",
+               "age", "hits", "misses", "matched"],
+    "timings": ["frame", "stamp_ns", "segmentation_ms", "filter_ms", "hog_ms", "haar_ms",
+                "detector_ms", "tracker_ms", "total_ms"],
+}
+REQUIRED = {  # columns the evaluation cannot do without
+    "frames": ["frame", "stamp_ns"],
+    "detections": ["frame", "stamp_ns", "layer", "x", "y", "bbox_x", "bbox_y", "bbox_w",
+                   "bbox_h"],
+    "tracks": ["frame", "stamp_ns", "track_id", "state", "x", "y"],
+    "timings": ["frame", "stamp_ns"],
+}
+TRACK_STATES = ("tentative", "confirmed", "coasting")
+
+
+class RunFormatError(ValueError):
+    pass
+
+
+@dataclass
+class Run:
+    path: Path
+    variant: str
+    meta: dict
+    frames: pd.DataFrame
+    detections: pd.DataFrame
+    tracks: pd.DataFrame
+    timings: pd.DataFrame
+    missing: list[str] = field(default_factory=list)  # files absent from the folder
+
+    @property
+    def name(self) -> str:
+        return self.variant
+
+
+def _bool_col(s: pd.Series) -> pd.Series:
+    """0/1, true/false, True/False (any case) -> bool; empty -> False."""
+    if s.dtype == bool:
+        return s
+    return s.astype(str).str.strip().str.lower().isin(["1", "true", "t", "yes"])
+
+
+def _read_csv(path: Path, kind: str) -> pd.DataFrame:
+    df = pd.read_csv(path, skipinitialspace=True)
+    df.columns = [c.strip() for c in df.columns]
+    lacking = [c for c in REQUIRED[kind] if c not in df.columns]
+    if lacking:
+        raise RunFormatError(f"{path}: missing column(s) {', '.join(lacking)}")
+    for c in COLUMNS[kind]:  # optional columns absent -> NaN, so code can rely on them
+        if c not in df.columns:
+            df[c] = pd.NA
+    df["stamp_ns"] = df["stamp_ns"].astype("int64")
+    df["frame"] = df["frame"].astype("int64")
+    return df
+
+
+def empty(kind: str) -> pd.DataFrame:
+    df = pd.DataFrame({c: pd.Series(dtype="float64") for c in COLUMNS[kind]})
+    df["frame"] = df["frame"].astype("int64")
+    df["stamp_ns"] = df["stamp_ns"].astype("int64")
+    if kind == "detections":
+        df["layer"] = df["layer"].astype(object)
+    if kind == "tracks":
+        df["state"] = df["state"].astype(object)
+    return df
+
+
+def read_run(path: str | Path) -> Run:
+    """One runner output folder -> Run. The variant comes from run.json, else the folder name."""
+    path = Path(path)
+    if not (path / "frames.csv").is_file():
+        raise RunFormatError(f"{path}: no frames.csv (not a runner output folder?)")
+    meta = {}
+    if (path / "run.json").is_file():
+        meta = json.loads((path / "run.json").read_text())
+    tables, missing = {}, []
+    for kind in COLUMNS:
+        f = path / f"{kind}.csv"
+        if f.is_file() and f.stat().st_size > 0:
+            tables[kind] = _read_csv(f, kind)
+        else:
+            tables[kind] = empty(kind)
+            if kind != "frames":
+                missing.append(f.name)
+    det, trk = tables["detections"], tables["tracks"]
+    det["layer"] = det["layer"].astype(str).str.strip().str.lower()
+    trk["state"] = trk["state"].astype(str).str.strip().str.lower()
+    bad = sorted(set(trk["state"]) - set(TRACK_STATES))
+    if bad:
+        raise RunFormatError(f"{path}/tracks.csv: unknown state(s) {bad}")
+    if len(trk):
+        trk["track_id"] = trk["track_id"].astype("int64")
+        trk["matched"] = _bool_col(trk["matched"])
+    for c in ("x", "y", "bbox_x", "bbox_y", "bbox_w", "bbox_h", "confidence"):
+        det[c] = pd.to_numeric(det[c], errors="coerce")
+    for c in ("x", "y"):
+        trk[c] = pd.to_numeric(trk[c], errors="coerce")
+    variant = str(meta.get("variant") or path.name)
+    return Run(path, variant, meta, tables["frames"], det, trk, tables["timings"], missing)
+
+
+def write_run(path: str | Path, frames: pd.DataFrame, detections: pd.DataFrame | None = None,
+              tracks: pd.DataFrame | None = None, meta: dict | None = None) -> Path:
+    """Write a folder in the documented format (tests, and fake runs for trying the report)."""
+    path = Path(path)
+    path.mkdir(parents=True, exist_ok=True)
+    for kind, df in (("frames", frames), ("detections", detections), ("tracks", tracks)):
+        df = empty(kind) if df is None else df.copy()
+        for c in COLUMNS[kind]:
+            if c not in df.columns:
+                df[c] = ""
+        df[COLUMNS[kind]].to_csv(path / f"{kind}.csv", index=False)
+    (path / "run.json").write_text(json.dumps(meta or {}, indent=1))
+    return path

@@ -1,0 +1,88 @@
+#include "param_reader.h"
+
+#include <sstream>
+#include <stdexcept>
+
+namespace pdt {
+
+void ParamReader::get(const std::string& key, float& value) const {
+  double v = value;
+  get(key, v);
+  value = static_cast<float>(v);
+}
+
+namespace {
+
+XmlRpc::XmlRpcValue fetch(const ros::NodeHandle& nh, const std::string& key,
+                          XmlRpc::XmlRpcValue::Type want) {
+  XmlRpc::XmlRpcValue v;
+  if (!nh.getParam(key, v)) return v;  // absent: invalid type, caller keeps its default
+  // YAML "3" for a double key is an int on the parameter server; accept it.
+  const bool int_for_double =
+      want == XmlRpc::XmlRpcValue::TypeDouble && v.getType() == XmlRpc::XmlRpcValue::TypeInt;
+  if (v.getType() != want && !int_for_double) {
+    throw std::invalid_argument("parameter " + nh.resolveName(key) + " has the wrong type");
+  }
+  return v;
+}
+
+}  // namespace
+
+void NodeHandleParams::get(const std::string& key, double& value) const {
+  XmlRpc::XmlRpcValue v = fetch(nh_, key, XmlRpc::XmlRpcValue::TypeDouble);
+  if (v.getType() == XmlRpc::XmlRpcValue::TypeInt) value = static_cast<int>(v);
+  if (v.getType() == XmlRpc::XmlRpcValue::TypeDouble) value = static_cast<double>(v);
+}
+void NodeHandleParams::get(const std::string& key, int& value) const {
+  XmlRpc::XmlRpcValue v = fetch(nh_, key, XmlRpc::XmlRpcValue::TypeInt);
+  if (v.valid()) value = static_cast<int>(v);
+}
+void NodeHandleParams::get(const std::string& key, bool& value) const {
+  XmlRpc::XmlRpcValue v = fetch(nh_, key, XmlRpc::XmlRpcValue::TypeBoolean);
+  if (v.valid()) value = static_cast<bool>(v);
+}
+void NodeHandleParams::get(const std::string& key, std::string& value) const {
+  XmlRpc::XmlRpcValue v = fetch(nh_, key, XmlRpc::XmlRpcValue::TypeString);
+  if (v.valid()) value = static_cast<std::string>(v);
+}
+
+YamlParams::YamlParams(const std::vector<std::string>& files) {
+  for (const std::string& f : files) {
+    try {
+      roots_.push_back(YAML::LoadFile(f));
+    } catch (const YAML::Exception& e) {
+      throw std::runtime_error("cannot read parameter file " + f + ": " + e.what());
+    }
+  }
+}
+
+template <typename T>
+void YamlParams::read(const std::string& key, T& value) const {
+  for (auto root = roots_.rbegin(); root != roots_.rend(); ++root) {
+    YAML::Node node = YAML::Clone(*root);
+    std::stringstream path(key);
+    std::string part;
+    bool found = true;
+    while (std::getline(path, part, '/')) {
+      if (!node.IsMap() || !node[part]) {
+        found = false;
+        break;
+      }
+      node = node[part];
+    }
+    if (!found) continue;
+    try {
+      value = node.as<T>();
+    } catch (const YAML::Exception&) {
+      throw std::invalid_argument("parameter " + key + " has the wrong type");
+    }
+    return;
+  }
+}
+
+void YamlParams::get(const std::string& key, double& value) const { read(key, value); }
+void YamlParams::get(const std::string& key, int& value) const { read(key, value); }
+void YamlParams::get(const std::string& key, bool& value) const { read(key, value); }
+void YamlParams::get(const std::string& key, std::string& value) const { read(key, value); }
+
+}  // namespace pdt
