@@ -8,12 +8,14 @@ Positives: every GT person with visible_fraction >= --min-visible (partial bodie
 cut by the image border or hidden behind furniture included), cropped with the window the
 C++ HogClassifier places from a blob (head top at the visible top or the projected head,
 feet at the ground point), jittered and mirrored. Negatives: person-sized windows at random
-ground points away from every visible person, then hard negatives mined with a first model.
+floor points and on random depth pixels (furniture, walls: where blobs arise), away from
+every visible person, then hard negatives mined with a first model. The SVM is regularised
+towards OpenCV's default people detector (--prior), so it keeps what real people look like.
 Validation holds out whole scenarios (--val-scenarios). Writes window size and the HOG
 detector vector (weights, bias: score = w.x + b) as OpenCV YAML.
 
 Arguments:
-  --bags DIR             train-split bags, one per scenario (default out/hog_train_bags)
+  --bags DIR             train-split bags <scenario>_train.bag (default out/hog_train_bags)
   --generate             render missing bags with pdt_synth (train split, --rate fps)
   --rate HZ              frame rate of generated bags (default 2)
   --scenarios LIST       comma-separated scenario names (default: all library scenarios)
@@ -88,7 +90,10 @@ def ensure_bags(args, names: list[str]) -> list[Path]:
 
     out = []
     for name in names:
-        path = Path(args.bags) / f"{name}.bag"
+        # pdt_generate's naming first (pdt_generate --split train --rate 2 --all --out DIR)
+        path = Path(args.bags) / f"{name}_train.bag"
+        if not path.exists() and (Path(args.bags) / f"{name}.bag").exists():
+            path = Path(args.bags) / f"{name}.bag"
         if not path.exists():
             if not args.generate:
                 sys.exit(f"missing {path}; run with --generate (or pdt_generate --split train)")

@@ -5,6 +5,7 @@
 #include <atomic>
 #include <cstdio>
 #include <future>
+#include <stdexcept>
 #include <chrono>
 #include <string>
 #include <thread>
@@ -120,6 +121,34 @@ TEST_F(RealFrames, GroundPointsOnTheFloorAndCovariancesSet) {
   const pdt::FloorPlane back = pdt::floorFromMounting(T);
   EXPECT_GT(back.normal.dot(res.floor.plane.normal), 0.999f);
   EXPECT_NEAR(back.offset, res.floor.plane.offset, 1e-4f);
+}
+
+TEST(PersonDetector, RejectsUnregisteredImages) {
+  pdt::PersonDetector det(offlineParams());
+  const cv::Mat depth(480, 640, CV_32FC1, cv::Scalar(2.0f));
+  EXPECT_THROW(det.detect(cv::Mat(240, 320, CV_8UC3), depth, {}, std::nullopt, 1),
+               std::invalid_argument);
+  EXPECT_THROW(det.detect(cv::Mat(480, 640, CV_8UC1), depth, {}, std::nullopt, 1),
+               std::invalid_argument);
+}
+
+TEST(PersonWindow, StandingBlobFromTheFloor) {
+  // Camera 1.1 m above a level floor; a 1.8 m person whose head top is at the bbox top.
+  pdt::FloorEstimate floor;
+  floor.source = pdt::FloorSource::kMounting;
+  floor.plane.offset = 1.1f;
+  pdt::Blob b;
+  b.centroid = {0.0f, 0.2f, 3.0f};
+  b.bbox = cv::Rect(290, 60, 60, 315);
+  b.top_height = 1.8f;
+  const pdt::CameraIntrinsics k;
+  const pdt::PersonWindow w = pdt::personWindow(b, floor, k, pdt::PersonDetectorParams{});
+  EXPECT_NEAR(w.u, k.cx, 1e-3f);
+  EXPECT_NEAR(w.v_top, 60.0f, 1e-3f);
+  EXPECT_NEAR(w.v_bottom, k.cy + k.fy * 1.1f / 3.0f, 0.5f);  // feet on the floor
+  b.bbox.y = 0;  // head cut by the image top: the head comes from the assumed height
+  const pdt::PersonWindow cut = pdt::personWindow(b, floor, k, pdt::PersonDetectorParams{});
+  EXPECT_NEAR(cut.v_top, k.cy + k.fy * (1.1f - 1.8f) / 3.0f, 0.5f);
 }
 
 TEST_F(RealFrames, HaarOnlyWhenHogFindsNobody) {

@@ -85,6 +85,7 @@ class PersonDetector {
   // `bgr` CV_8UC3 registered to `depth` (CV_32FC1 metres, NaN invalid). `T_base_camera`:
   // the camera mounting (base_link <- optical); without it the floor estimate defines
   // base_link (camera straight above the origin, no yaw). `frame_id` must increase.
+  // Throws std::invalid_argument on mismatched image sizes or types.
   PersonDetectionResult detect(const cv::Mat& bgr, const cv::Mat& depth,
                                const CameraIntrinsics& intrinsics,
                                const std::optional<Eigen::Isometry3f>& T_base_camera,
