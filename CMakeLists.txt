@@ -13,7 +13,7 @@ if(PDT_WERROR)
 endif()
 
 set(PDT_CATKIN_DEPS
-  roscpp nodelet pluginlib cv_bridge image_transport message_filters sensor_msgs nav_msgs
+  roscpp roslib nodelet pluginlib cv_bridge image_transport message_filters sensor_msgs nav_msgs
   geometry_msgs std_msgs visualization_msgs tf2 tf2_eigen tf2_ros tf2_geometry_msgs rosbag)
 find_package(catkin REQUIRED COMPONENTS ${PDT_CATKIN_DEPS} message_generation)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc objdetect)
@@ -66,13 +66,21 @@ foreach(bench_source ${PDT_BENCH_SOURCES})
   list(APPEND PDT_BENCH_TARGETS pdt_${bench_name})
 endforeach()
 
-install(TARGETS pdt_core pdt_nodelets ${PDT_BENCH_TARGETS}
+# Offline runner: the core pipeline over a bag, synchronously, no master.
+add_executable(pdt_offline src/tools/offline_runner.cpp src/tools/bag_input.cpp
+  src/tools/pipeline.cpp src/tools/progress.cpp src/tools/run_output.cpp)
+target_include_directories(pdt_offline SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(pdt_offline pdt_nodelets pdt_core ${catkin_LIBRARIES})
+add_dependencies(pdt_offline ${PROJECT_NAME}_generate_messages_cpp)
+target_compile_definitions(pdt_offline PRIVATE PDT_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
+
+install(TARGETS pdt_core pdt_nodelets pdt_offline ${PDT_BENCH_TARGETS}
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY include/pdt/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
-install(DIRECTORY launch config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(DIRECTORY config launch models DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 install(DIRECTORY scripts/pdt_synth DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/scripts)
 #TMP catkin_install_python(PROGRAMS scripts/pdt_generate scripts/pdt_contact_sheet
 #TMP  DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})

@@ -8,6 +8,9 @@
   <class name="pdt/BlobFilter" type="pdt::BlobFilterNodelet" base_class_type="nodelet::Nodelet">
     <description>3D blob filter on human statistics with side-by-side splitting: accepted and rejected (with reason) blobs out.</description>
   </class>
+  <class name="pdt/Detector" type="pdt::DetectorNodelet" base_class_type="nodelet::Nodelet">
+    <description>Integrated detector's classifier layers: HOG on accepted blobs, asynchronous Haar upper-body fallback when HOG finds nobody; persons in base_link out.</description>
+  </class>
   <class name="pdt/Tracker" type="pdt::TrackerNodelet" base_class_type="nodelet::Nodelet">
     <description>Multi-person Kalman tracker: detections (base_link) + odometry in, tracks in base_link and odom, markers, PoseArray and mbot_person_estimated_data out.</description>
   </class>

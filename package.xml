@@ -15,6 +15,7 @@
   <buildtool_depend>catkin</buildtool_depend>
 
   <depend>roscpp</depend>
+  <depend>roslib</depend>
   <depend>nodelet</depend>
   <depend>pluginlib</depend>
   <depend>cv_bridge</depend>

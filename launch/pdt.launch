@@ -42,6 +42,15 @@
       <remap from="camera_info" to="$(arg camera_info_topic)"/>
     </node>
 
+    <node pkg="nodelet" type="nodelet" name="detector"
+          args="load pdt/Detector /$(arg manager)" output="screen">
+      <rosparam command="load" file="$(find pdt)/config/camera.yaml"/>
+      <rosparam command="load" file="$(find pdt)/config/person_detector.yaml"/>
+      <remap from="rgb" to="$(arg rgb_topic)"/>
+      <remap from="depth" to="depth_metric"/>
+      <remap from="camera_info" to="$(arg camera_info_topic)"/>
+    </node>
+
     <node if="$(arg tracker)" pkg="nodelet" type="nodelet" name="tracker"
           args="load pdt/Tracker /$(arg manager)" output="screen">
       <rosparam command="load" file="$(find pdt)/config/tracker.yaml"/>

@@ -96,7 +96,7 @@ PersonDetection PersonDetector::makeDetection(DetectorLayer layer, double confid
   d.layer = layer;
   d.confidence = confidence;
   d.position_camera = p_cam;
-  const FloorEstimate& floor = seg_.floor;
+  const FloorEstimate& floor = floor_;
   const Eigen::Vector3f ground =
       floor.valid() ? Eigen::Vector3f(p_cam - floor.plane.height(p_cam) * floor.plane.normal)
                     : p_cam;
@@ -176,32 +176,43 @@ std::vector<PersonDetection> PersonDetector::suppress(std::vector<PersonDetectio
 PersonDetectionResult PersonDetector::detect(
     const cv::Mat& bgr, const cv::Mat& depth, const CameraIntrinsics& k,
     const std::optional<Eigen::Isometry3f>& T_base_camera, uint64_t frame_id) {
-  if (bgr.type() != CV_8UC3 || bgr.size() != depth.size()) {
-    throw std::invalid_argument("PersonDetector::detect needs a CV_8UC3 image of the depth "
-                                "image's size (registered RGB-D)");
-  }
+  checkImages(bgr, depth);
+  const auto t_start = Clock::now();
+  segmentDepth(depth, k, params_.segmentation, T_base_camera, seg_);
+  const double t_seg = msSince(t_start);
+  const auto t0 = Clock::now();
+  BlobFilterResult blobs = filterBlobs(seg_, params_.filter);
+  const double t_filter = msSince(t0);
+  PersonDetectionResult out =
+      classify(bgr, depth, k, T_base_camera, seg_.floor, std::move(blobs), frame_id);
+  out.timings.segmentation = t_seg;
+  out.timings.filter = t_filter;
+  out.timings.total = msSince(t_start);
+  return out;
+}
+
+PersonDetectionResult PersonDetector::classify(
+    const cv::Mat& bgr, const cv::Mat& depth, const CameraIntrinsics& k,
+    const std::optional<Eigen::Isometry3f>& T_base_camera, const FloorEstimate& floor,
+    BlobFilterResult blobs, uint64_t frame_id) {
+  checkImages(bgr, depth);
   const auto t_start = Clock::now();
   PersonDetectionResult out;
-  segmentDepth(depth, k, params_.segmentation, T_base_camera, seg_);
-  out.timings.segmentation = msSince(t_start);
-  out.floor = seg_.floor;
-
-  auto t0 = Clock::now();
-  out.blobs = filterBlobs(seg_, params_.filter);
-  out.timings.filter = msSince(t0);
-
+  out.floor = floor;
+  out.blobs = std::move(blobs);
+  floor_ = floor;
   T_base_camera_ = T_base_camera ? *T_base_camera
-                                 : (seg_.floor.valid() ? mountingFromFloor(seg_.floor.plane)
-                                                       : mountingTransform(0.0f, 0.0f));
+                                 : (floor.valid() ? mountingFromFloor(floor.plane)
+                                                  : mountingTransform(0.0f, 0.0f));
   const Eigen::Vector3f axis = T_base_camera_.linear().col(2);
   mount_ = CameraMount2D{T_base_camera_.translation().x(), T_base_camera_.translation().y(),
                          std::atan2(axis.y(), axis.x())};
 
-  t0 = Clock::now();
+  auto t0 = Clock::now();
   std::vector<PersonDetection> found;
   for (size_t i = 0; i < out.blobs.accepted.size(); ++i) {
     const Blob& b = out.blobs.accepted[i];
-    const auto hit = hog_.classify(bgr, personWindow(b, seg_.floor, k, params_));
+    const auto hit = hog_.classify(bgr, personWindow(b, floor, k, params_));
     out.hog.push_back(hit.value_or(HogHit{-std::numeric_limits<double>::infinity(), {}, false}));
     if (out.hog.back().person) {
       found.push_back(makeDetection(DetectorLayer::kHog, out.hog.back().score, b.centroid, b.bbox,
@@ -225,6 +236,13 @@ PersonDetectionResult PersonDetector::detect(
   out.persons = suppress(std::move(found));
   out.timings.total = msSince(t_start);
   return out;
+}
+
+void PersonDetector::checkImages(const cv::Mat& bgr, const cv::Mat& depth) {
+  if (bgr.type() != CV_8UC3 || bgr.size() != depth.size() || depth.type() != CV_32FC1) {
+    throw std::invalid_argument("PersonDetector needs a CV_8UC3 image and a CV_32FC1 depth "
+                                "image of the same size (registered RGB-D)");
+  }
 }
 
 }  // namespace pdt

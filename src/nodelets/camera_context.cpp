@@ -48,14 +48,7 @@ CameraIntrinsics CameraContext::intrinsics(uint32_t width, uint32_t height) {
              config_.fallback.fy, config_.fallback.cx, config_.fallback.cy);
     warned_fallback_ = true;
   }
-  CameraIntrinsics k = config_.fallback;
-  if (width != 640 || height != 480) {  // the fallback is for 640x480; scale it
-    k.fx *= width / 640.0f;
-    k.cx = (k.cx + 0.5f) * width / 640.0f - 0.5f;
-    k.fy *= height / 480.0f;
-    k.cy = (k.cy + 0.5f) * height / 480.0f - 0.5f;
-  }
-  return k;
+  return config_.fallbackFor(width, height);
 }
 
 std::optional<Eigen::Isometry3f> CameraContext::mounting(const std_msgs::Header& header) {

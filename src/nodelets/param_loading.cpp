@@ -13,6 +13,17 @@ Eigen::Isometry3f CameraConfig::mounting() const {
   return T;
 }
 
+CameraIntrinsics CameraConfig::fallbackFor(uint32_t width, uint32_t height) const {
+  CameraIntrinsics k = fallback;
+  if (width != 640 || height != 480) {  // the fallback is for 640x480; scale it
+    k.fx *= width / 640.0f;
+    k.cx = (k.cx + 0.5f) * width / 640.0f - 0.5f;
+    k.fy *= height / 480.0f;
+    k.cy = (k.cy + 0.5f) * height / 480.0f - 0.5f;
+  }
+  return k;
+}
+
 CameraConfig loadCameraConfig(const ParamReader& r) {
   CameraConfig c;
   r.get("base_frame", c.base_frame);
@@ -133,6 +144,59 @@ TrackerParams loadTrackerParams(const ParamReader& r) {
   r.get("ego_motion", p.ego_motion);
   r.get("odometry_noise", p.odometry_noise_enabled);
   r.get("use_detection_covariance", p.use_detection_covariance);
+  return p;
+}
+
+TrackerNodeOptions loadTrackerNodeOptions(const ParamReader& r) {
+  TrackerNodeOptions o;
+  r.get("base_frame", o.base_frame);
+  r.get("odom_frame", o.odom_frame);
+  r.get("use_tf_odom", o.use_tf_odom);
+  r.get("odom_stale_time", o.odom_stale_time);
+  r.get("reset_backwards_time", o.reset_backwards_time);
+  r.get("camera_fx", o.camera_fx);
+  r.get("estimate_includes_coasting", o.estimate_includes_coasting);
+  return o;
+}
+
+PersonDetectorParams loadPersonDetectorParams(const ParamReader& r) {
+  PersonDetectorParams p;
+  std::string model = "opencv_default";
+  r.get("hog/model", model);
+  if (model == "opencv_default") {
+    p.hog.model = HogModel::kOpenCvDefault;
+  } else if (model == "file") {
+    p.hog.model = HogModel::kFile;
+  } else if (model == "both") {
+    p.hog.model = HogModel::kBoth;
+  } else {
+    throw std::invalid_argument("hog/model '" + model + "' is not opencv_default, file or both");
+  }
+  r.get("hog/model_path", p.hog.model_path);
+  r.get("hog/hit_threshold", p.hog.hit_threshold);
+  r.get("hog/stop_at_first_hit", p.hog.stop_at_first_hit);
+  r.get("hog/search_strides", p.hog.search_strides);
+  r.get("haar/cascade_path", p.haar.cascade_path);
+  r.get("haar/asynchronous", p.haar.asynchronous);
+  r.get("haar/max_latency_frames", p.haar.max_latency_frames);
+  r.get("haar/scale_factor", p.haar.scale_factor);
+  r.get("haar/min_neighbors", p.haar.min_neighbors);
+  r.get("haar/max_region_side", p.haar.max_region_side);
+  r.get("haar/min_size", p.haar.min_size);
+  r.get("use_haar", p.use_haar);
+  r.get("emit_depth_only", p.emit_depth_only);
+  r.get("default_person_height", p.default_person_height);
+  r.get("max_person_height", p.max_person_height);
+  r.get("haar_region_pad", p.haar_region_pad);
+  r.get("haar_max_depth", p.haar_max_depth);
+  r.get("haar_max_regions", p.haar_max_regions);
+  r.get("haar_min_width_m", p.haar_min_width_m);
+  r.get("haar_max_width_m", p.haar_max_width_m);
+  r.get("nms_ground_distance", p.nms_ground_distance);
+  r.get("depth_noise_coeff", p.noise.depth_coeff);
+  r.get("lateral_noise_base", p.noise.lateral_base);
+  r.get("lateral_noise_per_m", p.noise.lateral_per_m);
+  r.get("body_noise", p.noise.body);
   return p;
 }
 

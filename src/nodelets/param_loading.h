@@ -2,11 +2,13 @@
 // key is documented in the stage's YAML under config/; a missing key keeps the default.
 #pragma once
 
+#include <cstdint>
 #include <string>
 
 #include "param_reader.h"
 #include "pdt/core/blob_filter.h"
 #include "pdt/core/camera.h"
+#include "pdt/core/person_detector.h"
 #include "pdt/core/segmentation.h"
 #include "pdt/core/tracker.h"
 
@@ -19,6 +21,19 @@ struct CameraConfig {
   CameraIntrinsics fallback;           // for 640x480 until camera_info arrives
   double mount_x = 0.10, mount_y = 0.0, mount_height = 1.10, mount_tilt_deg = 10.0;
   Eigen::Isometry3f mounting() const;  // base_link <- optical frame from the values above
+  // The fallback intrinsics for an image of this size (scaled from 640x480).
+  CameraIntrinsics fallbackFor(uint32_t width, uint32_t height) const;
+};
+
+// The tracker nodelet's own keys of config/tracker.yaml (besides the TrackerParams).
+struct TrackerNodeOptions {
+  std::string base_frame = "base_link";
+  std::string odom_frame = "odom";
+  bool use_tf_odom = false;
+  double odom_stale_time = 0.5;       // s
+  double reset_backwards_time = 1.0;  // s
+  double camera_fx = 525.0;           // px, metric blob size from the pixel box
+  bool estimate_includes_coasting = true;
 };
 
 // Each throws std::invalid_argument on an unknown mode string or a mistyped key.
@@ -26,5 +41,10 @@ CameraConfig loadCameraConfig(const ParamReader& params);
 SegmentationParams loadSegmentationParams(const ParamReader& params);
 BlobFilterParams loadBlobFilterParams(const ParamReader& params);
 TrackerParams loadTrackerParams(const ParamReader& params);
+TrackerNodeOptions loadTrackerNodeOptions(const ParamReader& params);
+// config/person_detector.yaml: the HOG, Haar and detector keys. `segmentation` and `filter`
+// keep their defaults: they come from their own files (loadSegmentationParams, ...).
+// hog/model_path is returned as written (the caller resolves a relative path).
+PersonDetectorParams loadPersonDetectorParams(const ParamReader& params);
 
 }  // namespace pdt

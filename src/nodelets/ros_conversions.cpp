@@ -1,5 +1,6 @@
 #include "ros_conversions.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -62,6 +63,26 @@ FloorEstimate floorFromMsg(const DepthBlobArray& msg) {
     floor.source = FloorSource::kNone;
   }
   return floor;
+}
+
+DetectedPerson detectionToMsg(const PersonDetection& d, uint32_t detection_id) {
+  DetectedPerson m;
+  m.detection_id = detection_id;
+  m.confidence = static_cast<float>(d.confidence);
+  m.detector = static_cast<uint8_t>(d.layer);
+  m.position.x = d.position_base.x();
+  m.position.y = d.position_base.y();
+  m.position.z = d.position_base.z();
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) m.position_covariance[r * 3 + c] = d.covariance(r, c);
+  m.position_camera.x = d.position_camera.x();
+  m.position_camera.y = d.position_camera.y();
+  m.position_camera.z = d.position_camera.z();
+  m.bbox_x = static_cast<uint32_t>(std::max(0, d.bbox.x));
+  m.bbox_y = static_cast<uint32_t>(std::max(0, d.bbox.y));
+  m.bbox_width = static_cast<uint32_t>(std::max(0, d.bbox.width));
+  m.bbox_height = static_cast<uint32_t>(std::max(0, d.bbox.height));
+  return m;
 }
 
 CameraIntrinsics intrinsicsFromCameraInfo(const sensor_msgs::CameraInfo& info, uint32_t width,

@@ -4,10 +4,12 @@
 
 #include <pdt/DepthBlob.h>
 #include <pdt/DepthBlobArray.h>
+#include <pdt/DetectedPerson.h>
 #include <sensor_msgs/CameraInfo.h>
 
 #include "pdt/core/blob_filter.h"
 #include "pdt/core/camera.h"
+#include "pdt/core/person_detector.h"
 #include "pdt/core/plane_fit.h"
 
 namespace pdt {
@@ -17,6 +19,9 @@ Blob blobFromMsg(const DepthBlob& msg);
 
 void floorToMsg(const FloorEstimate& floor, DepthBlobArray& msg);
 FloorEstimate floorFromMsg(const DepthBlobArray& msg);
+
+// A detection as published (position in base_link, covariance row-major, bbox in pixels).
+DetectedPerson detectionToMsg(const PersonDetection& detection, uint32_t detection_id);
 
 // Intrinsics of an image of `width` x `height` from its CameraInfo (K, scaled when the
 // info was calibrated at another resolution). Throws std::invalid_argument when K is

@@ -11,7 +11,6 @@
 #include <tf2_ros/transform_listener.h>
 
 #include <cmath>
-#include <deque>
 #include <exception>
 #include <memory>
 #include <mutex>
@@ -19,26 +18,18 @@
 #include "pdt/DetectedPersonArray.h"
 #include "pdt/MBOTpersonGTData.h"
 #include "pdt/TrackedPersonArray.h"
-#include "pdt/core/tracker.h"
 #include "param_loading.h"
+#include "pdt/core/odometry_history.h"
+#include "pdt/core/tracker.h"
 #include "tracker_msgs.h"
+#include "tracking_session.h"
 
 namespace pdt {
 
 using tracker_msgs::fillTrackedPerson;
 using tracker_msgs::quaternionOfYaw;
-using tracker_msgs::toDetection;
 using tracker_msgs::trackMarkers;
 using tracker_msgs::yawOf;
-
-namespace {
-
-struct StampedPose {
-  double t;
-  Pose2D pose;
-};
-
-}  // namespace
 
 class TrackerNodelet : public nodelet::Nodelet {
  private:
@@ -52,15 +43,14 @@ class TrackerNodelet : public nodelet::Nodelet {
       NODELET_ERROR("%s; using the default tracker parameters", e.what());
       p = TrackerParams{};
     }
-    tracker_ = std::make_unique<Tracker>(p);
-
-    pnh.param("base_frame", base_frame_, std::string("base_link"));
-    pnh.param("odom_frame", odom_frame_, std::string("odom"));
-    pnh.param("use_tf_odom", use_tf_odom_, false);
-    pnh.param("odom_stale_time", odom_stale_, 0.5);
-    pnh.param("reset_backwards_time", reset_backwards_, 1.0);
-    pnh.param("camera_fx", camera_fx_, 525.0);
-    pnh.param("estimate_includes_coasting", estimate_coasting_, true);
+    TrackerNodeOptions o;
+    try {
+      o = loadTrackerNodeOptions(NodeHandleParams(pnh));
+    } catch (const std::exception& e) {
+      NODELET_ERROR("%s; using the default tracker node options", e.what());
+    }
+    session_ = std::make_unique<TrackingSession>(p, o);
+    odom_ = OdometryHistory(OdometryHistoryParams{o.odom_stale_time, o.reset_backwards_time, 5.0});
 
     pub_tracks_ = nh.advertise<TrackedPersonArray>("tracks", 5);
     pub_tracks_odom_ = nh.advertise<TrackedPersonArray>("tracks_odom", 5);
@@ -68,7 +58,7 @@ class TrackerNodelet : public nodelet::Nodelet {
     pub_poses_ = nh.advertise<geometry_msgs::PoseArray>("poses", 5);
     pub_estimate_ = nh.advertise<MBOTpersonGTData>("mbot_person_estimated_data", 5);
     // Always subscribed: a tracker must see every frame, or its time steps and ids break.
-    if (use_tf_odom_) {
+    if (session_->options().use_tf_odom) {
       tf_buffer_ = std::make_unique<tf2_ros::Buffer>();
       tf_listener_ = std::make_unique<tf2_ros::TransformListener>(*tf_buffer_);
     } else {
@@ -79,47 +69,30 @@ class TrackerNodelet : public nodelet::Nodelet {
 
   void onOdom(const nav_msgs::OdometryConstPtr& msg) {
     std::lock_guard<std::mutex> lock(odom_mutex_);
-    const double t = msg->header.stamp.toSec();
     const auto& q = msg->pose.pose;
-    if (!odom_.empty() && t < odom_.back().t - reset_backwards_) odom_.clear();  // bag restart
-    if (!odom_.empty() && t <= odom_.back().t) return;
-    odom_.push_back({t, Pose2D{q.position.x, q.position.y, yawOf(q.orientation)}});
-    while (odom_.size() > 2 && odom_.front().t < t - 5.0) odom_.pop_front();
+    odom_.add(msg->header.stamp.toSec(), Pose2D{q.position.x, q.position.y, yawOf(q.orientation)});
   }
 
-  // Robot pose at `stamp`: interpolated between odometry messages, held for odom_stale_
-  // seconds past the newest one, otherwise invalid.
+  // Robot pose at `stamp`: tf, or the odometry history (interpolated, held for
+  // odom_stale_time past the newest message, otherwise invalid).
   OdometryInput odometryAt(const ros::Time& stamp) {
     OdometryInput out;
-    if (use_tf_odom_) {
+    const TrackerNodeOptions& o = session_->options();
+    if (o.use_tf_odom) {
       try {
-        const auto tf = tf_buffer_->lookupTransform(odom_frame_, base_frame_, stamp);
+        const auto tf = tf_buffer_->lookupTransform(o.odom_frame, o.base_frame, stamp);
         out.pose = Pose2D{tf.transform.translation.x, tf.transform.translation.y,
                           yawOf(tf.transform.rotation)};
         out.valid = true;
       } catch (const std::exception& e) {
         NODELET_WARN_THROTTLE(5.0, "no tf %s->%s at the detection stamp (%s); predicting "
-                              "without ego-motion", odom_frame_.c_str(), base_frame_.c_str(), e.what());
+                              "without ego-motion", o.odom_frame.c_str(), o.base_frame.c_str(),
+                              e.what());
       }
       return out;
     }
     std::lock_guard<std::mutex> lock(odom_mutex_);
-    const double t = stamp.toSec();
-    if (odom_.empty() || t < odom_.front().t || t > odom_.back().t + odom_stale_) return out;
-    out.valid = true;
-    if (t >= odom_.back().t) {
-      out.pose = odom_.back().pose;
-      return out;
-    }
-    size_t k = 1;
-    while (odom_[k].t < t) ++k;
-    const StampedPose& a = odom_[k - 1];
-    const StampedPose& b = odom_[k];
-    const double s = b.t > a.t ? (t - a.t) / (b.t - a.t) : 1.0;
-    out.pose.x = a.pose.x + s * (b.pose.x - a.pose.x);
-    out.pose.y = a.pose.y + s * (b.pose.y - a.pose.y);
-    out.pose.yaw = a.pose.yaw + s * wrapAngle(b.pose.yaw - a.pose.yaw);
-    return out;
+    return odom_.at(stamp.toSec());
   }
 
   void onDetections(const DetectedPersonArrayConstPtr& msg) {
@@ -132,51 +105,48 @@ class TrackerNodelet : public nodelet::Nodelet {
   }
 
   void process(const DetectedPersonArray& msg) {
+    const Tracker& tracker = session_->tracker();
     const double t = msg.header.stamp.toSec();
-    if (tracker_->hasTime() && t <= tracker_->lastTime()) {
-      if (tracker_->lastTime() - t > reset_backwards_) {
-        NODELET_WARN("time went back %.2f s on %s (bag restarted?): tracker reset",
-                     tracker_->lastTime() - t, sub_dets_.getTopic().c_str());
-        tracker_->reset();
-        last_estimate_id_ = 0;
-      } else {
+    const double last = tracker.lastTime();
+    const OdometryInput odom = odometryAt(msg.header.stamp);
+    const TrackerNodeOptions& o = session_->options();
+    switch (session_->process(msg, odom)) {
+      case FrameOutcome::kOutOfOrder:
         NODELET_WARN_THROTTLE(5.0, "out-of-order or duplicate stamp %.3f on %s dropped", t,
                               sub_dets_.getTopic().c_str());
         return;
-      }
+      case FrameOutcome::kWrongFrame:
+        NODELET_ERROR_THROTTLE(5.0, "detections in frame '%s', expected '%s'; frame skipped",
+                               msg.header.frame_id.c_str(), o.base_frame.c_str());
+        return;
+      case FrameOutcome::kReset:
+        NODELET_WARN("time went back %.2f s on %s (bag restarted?): tracker reset", last - t,
+                     sub_dets_.getTopic().c_str());
+        break;
+      case FrameOutcome::kStepped:
+        break;
     }
-    if (!msg.header.frame_id.empty() && msg.header.frame_id != base_frame_) {
-      NODELET_ERROR_THROTTLE(5.0, "detections in frame '%s', expected '%s'; frame skipped",
-                             msg.header.frame_id.c_str(), base_frame_.c_str());
-      return;
-    }
-    std::vector<Detection> dets;
-    dets.reserve(msg.detections.size());
-    for (const DetectedPerson& d : msg.detections) dets.push_back(toDetection(d, camera_fx_));
-    const OdometryInput odom = odometryAt(msg.header.stamp);
-    tracker_->step(t, odom, dets);
-    const StepStatus& s = tracker_->status();
+    const StepStatus& s = tracker.status();
     if (s.odometry_missing) {
       NODELET_WARN_THROTTLE(5.0, "odometry missing or older than %.2f s at %.3f; predicting "
-                            "without ego-motion", odom_stale_, t);
+                            "without ego-motion", o.odom_stale_time, t);
     }
     if (s.detections_rejected > 0) {
       NODELET_WARN_THROTTLE(5.0, "%d non-finite detection(s) skipped on %s", s.detections_rejected,
                             sub_dets_.getTopic().c_str());
     }
-    if (odom.valid) last_odom_ = odom.pose;
     publish(msg.header.stamp, odom);
   }
 
   void publish(const ros::Time& stamp, const OdometryInput& odom) {
-    const std::vector<Track>& tracks = tracker_->tracks();
+    const std::vector<Track>& tracks = session_->tracker().tracks();
     const double now = stamp.toSec();
     auto base = boost::make_shared<TrackedPersonArray>();
     base->header.stamp = stamp;
-    base->header.frame_id = base_frame_;
+    base->header.frame_id = session_->options().base_frame;
     auto in_odom = boost::make_shared<TrackedPersonArray>();
     in_odom->header.stamp = stamp;
-    in_odom->header.frame_id = odom_frame_;
+    in_odom->header.frame_id = session_->options().odom_frame;
     auto poses = boost::make_shared<geometry_msgs::PoseArray>();
     poses->header = base->header;
     for (const Track& t : tracks) {
@@ -197,53 +167,12 @@ class TrackerNodelet : public nodelet::Nodelet {
     if (odom.valid) pub_tracks_odom_.publish(in_odom);
     pub_poses_.publish(poses);
     pub_markers_.publish(trackMarkers(base->header, tracks));
-    pub_estimate_.publish(estimate(base->header, tracks));
+    pub_estimate_.publish(session_->estimate(base->header));
   }
 
-  // The single-person estimate for the ISR evaluation: the previously published track while
-  // it lasts (no flicker between people), else the confirmed track with the most hits.
-  MBOTpersonGTDataPtr estimate(const std_msgs::Header& header, const std::vector<Track>& tracks) {
-    const Track* best = nullptr;
-    for (const Track& t : tracks) {
-      const bool usable = t.state == TrackState::kConfirmed ||
-                          (estimate_coasting_ && t.state == TrackState::kCoasting);
-      if (!usable) continue;
-      if (t.id == last_estimate_id_) {
-        best = &t;
-        break;
-      }
-      if (best == nullptr || t.hits > best->hits) best = &t;
-    }
-    auto out = boost::make_shared<MBOTpersonGTData>();
-    out->header = header;
-    out->foundMBOT = true;
-    out->poseMBOT.pose.position.x = last_odom_.x;
-    out->poseMBOT.pose.position.y = last_odom_.y;
-    out->poseMBOT.pose.orientation = quaternionOfYaw(last_odom_.yaw);
-    out->foundperson = best != nullptr;
-    out->posePerson.pose.orientation.w = 1.0;
-    if (best != nullptr) {
-      last_estimate_id_ = best->id;
-      out->posePerson.pose.position.x = best->kf.x(0);
-      out->posePerson.pose.position.y = best->kf.x(1);
-      out->posePerson.covariance[0] = best->kf.P(0, 0);
-      out->posePerson.covariance[1] = out->posePerson.covariance[6] = best->kf.P(0, 1);
-      out->posePerson.covariance[7] = best->kf.P(1, 1);
-    }
-    return out;
-  }
-
-  std::unique_ptr<Tracker> tracker_;
-  std::string base_frame_, odom_frame_;
-  bool use_tf_odom_ = false;
-  bool estimate_coasting_ = true;
-  double odom_stale_ = 0.5;
-  double reset_backwards_ = 1.0;
-  double camera_fx_ = 525.0;
+  std::unique_ptr<TrackingSession> session_;
   std::mutex odom_mutex_;
-  std::deque<StampedPose> odom_;
-  Pose2D last_odom_;
-  std::uint32_t last_estimate_id_ = 0;
+  OdometryHistory odom_;
   std::unique_ptr<tf2_ros::Buffer> tf_buffer_;
   std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
   ros::Subscriber sub_dets_, sub_odom_;

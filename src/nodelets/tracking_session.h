@@ -12,20 +12,10 @@
 
 #include "pdt/DetectedPersonArray.h"
 #include "pdt/MBOTpersonGTData.h"
+#include "param_loading.h"
 #include "pdt/core/tracker.h"
 
 namespace pdt {
-
-// The tracker nodelet's own keys of config/tracker.yaml (besides the TrackerParams).
-struct TrackerNodeOptions {
-  std::string base_frame = "base_link";
-  std::string odom_frame = "odom";
-  bool use_tf_odom = false;
-  double odom_stale_time = 0.5;       // s
-  double reset_backwards_time = 1.0;  // s
-  double camera_fx = 525.0;           // px, metric blob size from the pixel box
-  bool estimate_includes_coasting = true;
-};
 
 enum class FrameOutcome {
   kStepped,     // the tracker stepped

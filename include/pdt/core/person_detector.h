@@ -91,6 +91,16 @@ class PersonDetector {
                                const std::optional<Eigen::Isometry3f>& T_base_camera,
                                uint64_t frame_id);
 
+  // The classifier layers alone (HOG, Haar fallback, NMS) on blobs that a blob filter has
+  // already produced for this frame with `floor`: the nodelet graph's detector stage, where
+  // segmentation and filtering run in their own nodelets. detect() = segment + filter +
+  // classify. Timings for segmentation and filter are left 0.
+  PersonDetectionResult classify(const cv::Mat& bgr, const cv::Mat& depth,
+                                 const CameraIntrinsics& intrinsics,
+                                 const std::optional<Eigen::Isometry3f>& T_base_camera,
+                                 const FloorEstimate& floor, BlobFilterResult blobs,
+                                 uint64_t frame_id);
+
   const PersonDetectorParams& params() const { return params_; }
 
  private:
@@ -104,12 +114,14 @@ class PersonDetector {
                  uint64_t frame_id, std::vector<PersonDetection>& found,
                  PersonDetectionResult& out);
   std::vector<PersonDetection> suppress(std::vector<PersonDetection> found) const;
+  static void checkImages(const cv::Mat& bgr, const cv::Mat& depth);
 
   PersonDetectorParams params_;
   HogClassifier hog_;
   std::unique_ptr<HaarFallback> haar_;
   SegmentationResult seg_;  // buffers reused across frames
   Eigen::Isometry3f T_base_camera_ = Eigen::Isometry3f::Identity();  // of the current frame
+  FloorEstimate floor_;  // of the current frame
   CameraMount2D mount_;
 };
 

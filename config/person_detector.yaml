@@ -1,0 +1,59 @@
+# pdt's integrated person detector (paper section 3.2): HOG on the blobs the filter accepted,
+# Haar upper-body fallback when HOG found nobody. Segmentation and blob-filter keys live in
+# segmentation.yaml and blob_filter.yaml; the camera model in camera.yaml.
+# Read by the offline runner (src/tools) and by a detector nodelet.
+
+hog:
+  # opencv_default (Dalal-Triggs INRIA people detector), file (our SVM from
+  # scripts/train_hog_svm.py at model_path) or both (either fires) (default opencv_default).
+  model: opencv_default
+  # Model file for file / both; a relative path is relative to the package (default "").
+  model_path: models/hog_svm_pdt.yml
+  # SVM margin above which a window is a person, no unit (default 0.0).
+  hit_threshold: 0.0
+  # Skip the remaining scales after a person hit (default true).
+  stop_at_first_hit: true
+  # Window positions searched each side of the expected spot, in 8-px strides (default 0).
+  search_strides: 0
+haar:
+  # Upper-body cascade from Debian's opencv-data
+  # (default /usr/share/opencv4/haarcascades/haarcascade_upperbody.xml).
+  cascade_path: /usr/share/opencv4/haarcascades/haarcascade_upperbody.xml
+  # Run the cascade in a worker thread (default true; the offline runner forces false
+  # unless --haar-async, for deterministic results).
+  asynchronous: true
+  # A result of frame f is used up to frame f + this, frames (default 1).
+  max_latency_frames: 1
+  # Cascade pyramid step, no unit (default 1.1).
+  scale_factor: 1.1
+  # Merged raw hits needed for a detection, no unit (default 3).
+  min_neighbors: 3
+  # Regions larger than this are downscaled to it first, pixels (default 200).
+  max_region_side: 200
+  # Smallest window tried in the (downscaled) region, pixels (default 24).
+  min_size: 24
+# Run the Haar fallback layer (default true).
+use_haar: true
+# Report accepted blobs no classifier confirmed, as depth-only detections (default false).
+emit_depth_only: false
+# Person height assumed when the blob's top is cut or unknown, metres (default 1.7), and
+# the clamp on a blob's top height, metres (default 2.1).
+default_person_height: 1.7
+max_person_height: 2.1
+# Haar regions: bbox padding per side, fraction of the bbox (default 0.2); farthest region,
+# metres (default 4.5); at most this many regions, nearest first (default 4).
+haar_region_pad: 0.2
+haar_max_depth: 4.5
+haar_max_regions: 4
+# Metric width limits of a Haar upper body, metres (defaults 0.25 and 1.1).
+haar_min_width_m: 0.25
+haar_max_width_m: 1.1
+# Two detections closer than this on the floor are one person, metres (default 0.35).
+nms_ground_distance: 0.35
+# Measurement noise of the reported ground point (as in tracker.yaml): sigma along the ray
+# = depth_noise_coeff * d^2, 1/m (default 1.425e-3); across it lateral_noise_base, m (0.03)
+# + lateral_noise_per_m * d, m per m (0.01); body-centre ambiguity, m (default 0.05).
+depth_noise_coeff: 1.425e-3
+lateral_noise_base: 0.03
+lateral_noise_per_m: 0.01
+body_noise: 0.05

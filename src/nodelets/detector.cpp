@@ -1,0 +1,135 @@
+// pdt/Detector: the classifier layers of the integrated detector (paper section 3.2): HOG
+// on the blobs the filter accepted, the Haar upper-body cascade (asynchronous) only when
+// HOG found nobody, looking at the blobs HOG turned down and those rejected for touching a
+// wall or furniture. Publishes persons in base_link with covariance and the layer that fired.
+#include <cv_bridge/cv_bridge.h>
+#include <message_filters/subscriber.h>
+#include <message_filters/sync_policies/approximate_time.h>
+#include <message_filters/synchronizer.h>
+#include <nodelet/nodelet.h>
+#include <pdt/DepthBlobArray.h>
+#include <pdt/DetectedPersonArray.h>
+#include <pluginlib/class_list_macros.hpp>
+#include <ros/package.h>
+#include <ros/ros.h>
+#include <sensor_msgs/Image.h>
+#include <sensor_msgs/image_encodings.h>
+
+#include <opencv2/core.hpp>
+
+#include <exception>
+#include <memory>
+
+#include "camera_context.h"
+#include "param_loading.h"
+#include "pdt/core/depth_image.h"
+#include "pdt/core/person_detector.h"
+#include "ros_conversions.h"
+
+namespace pdt {
+
+class DetectorNodelet : public nodelet::Nodelet {
+  using Policy = message_filters::sync_policies::ApproximateTime<
+      sensor_msgs::Image, sensor_msgs::Image, DepthBlobArray, DepthBlobArray>;
+
+ private:
+  void onInit() override {
+    ros::NodeHandle& nh = getNodeHandle();
+    ros::NodeHandle& pnh = getPrivateNodeHandle();
+    // OpenCV's thread pool adds multi-ms spikes on these small per-blob calls; the nodelet
+    // manager already runs the stages in parallel.
+    cv::setNumThreads(1);
+    camera_.init(nh, pnh, getName());
+    PersonDetectorParams params;
+    try {
+      params = loadPersonDetectorParams(NodeHandleParams(pnh));
+      resolveModelPath(params.hog.model_path);
+      detector_ = std::make_unique<PersonDetector>(params);
+    } catch (const std::exception& e) {
+      NODELET_ERROR("%s; falling back to OpenCV's default HOG people detector", e.what());
+      params.hog.model = HogModel::kOpenCvDefault;
+      detector_ = std::make_unique<PersonDetector>(params);
+    }
+    pub_ = nh.advertise<DetectedPersonArray>("detections", 5);
+    rgb_sub_.subscribe(nh, "rgb", 5);
+    depth_sub_.subscribe(nh, "depth", 5);
+    accepted_sub_.subscribe(nh, "blobs_accepted", 5);
+    rejected_sub_.subscribe(nh, "blobs_rejected", 5);
+    sync_ = std::make_unique<message_filters::Synchronizer<Policy>>(
+        Policy(10), rgb_sub_, depth_sub_, accepted_sub_, rejected_sub_);
+    sync_->registerCallback(&DetectorNodelet::onFrame, this);
+  }
+
+  static void resolveModelPath(std::string& path) {
+    if (!path.empty() && path.front() != '/') path = ros::package::getPath("pdt") + "/" + path;
+  }
+
+  void onFrame(const sensor_msgs::ImageConstPtr& rgb, const sensor_msgs::ImageConstPtr& depth,
+               const DepthBlobArrayConstPtr& accepted, const DepthBlobArrayConstPtr& rejected) {
+    try {
+      process(rgb, depth, accepted, rejected);
+    } catch (const std::exception& e) {
+      NODELET_ERROR_THROTTLE(5.0, "frame on %s skipped: %s", rgb_sub_.getTopic().c_str(), e.what());
+    }
+  }
+
+  void process(const sensor_msgs::ImageConstPtr& rgb, const sensor_msgs::ImageConstPtr& depth,
+               const DepthBlobArrayConstPtr& accepted, const DepthBlobArrayConstPtr& rejected) {
+    namespace enc = sensor_msgs::image_encodings;
+    const auto depth_encoding = depthEncodingFromString(depth->encoding);
+    if (!depth_encoding) {
+      NODELET_ERROR_THROTTLE(5.0, "depth topic %s has encoding '%s'; expected 16UC1, mono16 or "
+                             "32FC1. Frame skipped.", depth_sub_.getTopic().c_str(),
+                             depth->encoding.c_str());
+      return;
+    }
+    if (rgb->encoding != enc::BGR8 && rgb->encoding != enc::RGB8) {
+      NODELET_ERROR_THROTTLE(5.0, "rgb topic %s has encoding '%s'; expected bgr8 or rgb8. Frame "
+                             "skipped.", rgb_sub_.getTopic().c_str(), rgb->encoding.c_str());
+      return;
+    }
+    if (rgb->width != depth->width || rgb->height != depth->height) {
+      NODELET_ERROR_THROTTLE(5.0, "rgb %s is %ux%u but depth %s is %ux%u (registered depth "
+                             "expected). Frame skipped.", rgb_sub_.getTopic().c_str(), rgb->width,
+                             rgb->height, depth_sub_.getTopic().c_str(), depth->width,
+                             depth->height);
+      return;
+    }
+    // toCvShare: bgr8 is used in place; rgb8 is converted once.
+    cv_bridge::CvImageConstPtr bgr = cv_bridge::toCvShare(rgb, enc::BGR8);
+    toMetricDepth(cv_bridge::toCvShare(depth)->image, *depth_encoding, DepthRange{}, metric_);
+
+    BlobFilterResult blobs;
+    for (const DepthBlob& b : accepted->blobs) blobs.accepted.push_back(blobFromMsg(b));
+    for (const DepthBlob& b : rejected->blobs) {
+      blobs.rejected.push_back({blobFromMsg(b), static_cast<BlobRejection>(b.rejection)});
+    }
+    const PersonDetectionResult result = detector_->classify(
+        bgr->image, metric_, camera_.intrinsics(depth->width, depth->height),
+        camera_.mounting(depth->header), floorFromMsg(*accepted), std::move(blobs), ++frame_);
+
+    auto out = boost::make_shared<DetectedPersonArray>();
+    out->header.stamp = depth->header.stamp;
+    out->header.frame_id = camera_.baseFrame();
+    out->camera_frame_id = depth->header.frame_id;
+    for (const PersonDetection& d : result.persons) {
+      out->detections.push_back(detectionToMsg(d, static_cast<uint32_t>(out->detections.size())));
+    }
+    pub_.publish(out);
+  }
+
+  CameraContext camera_;
+  std::unique_ptr<PersonDetector> detector_;
+  uint64_t frame_ = 0;
+  cv::Mat metric_;
+  message_filters::Subscriber<sensor_msgs::Image> rgb_sub_;
+  message_filters::Subscriber<sensor_msgs::Image> depth_sub_;
+  message_filters::Subscriber<DepthBlobArray> accepted_sub_;
+  message_filters::Subscriber<DepthBlobArray> rejected_sub_;
+  std::unique_ptr<message_filters::Synchronizer<Policy>> sync_;
+  ros::Publisher pub_;
+};
+
+}  // namespace pdt
+
+PLUGINLIB_EXPORT_CLASS(pdt::DetectorNodelet, nodelet::Nodelet)

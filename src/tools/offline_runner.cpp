@@ -1,0 +1,295 @@
+// pdt_offline: the core pipeline over a bag, synchronously, without a ROS master; writes
+// the folder described in doc/runner_output.md (and optionally a bag of the outputs).
+//   pdt_offline BAG --out DIR [options]      (pdt_offline --help lists them)
+// Exit codes: 0 done, 1 bad arguments or configuration, 2 missing or corrupt bag.
+#include <opencv2/core/utility.hpp>
+#include <ros/time.h>
+#include <rosbag/bag.h>
+
+#include <chrono>
+#include <climits>
+#include <cstdio>
+#include <cstdlib>
+#include <exception>
+#include <limits>
+#include <memory>
+#include <string>
+
+#include "bag_input.h"
+#include "pdt/TrackedPersonArray.h"
+#include "pipeline.h"
+#include "progress.h"
+#include "run_output.h"
+#include "../nodelets/tracker_msgs.h"
+
+#ifndef PDT_CONFIG_DIR
+#define PDT_CONFIG_DIR "config"
+#endif
+
+namespace {
+
+struct Options {
+  std::string bag, out, bag_out, config_dir = PDT_CONFIG_DIR;
+  std::string variant = "integrated", segmentation_mode, association;
+  pdt::BagTopics topics;
+  double pair_tolerance_ms = 20.0;
+  long max_frames = -1;
+  bool quiet = false, haar_async = false;
+};
+
+void usage(std::FILE* f) {
+  const pdt::BagTopics t;
+  std::fprintf(f,
+      "usage: pdt_offline BAG --out DIR [options]\n"
+      "Runs pdt's detector and tracker over BAG frame by frame (no ROS master) and writes\n"
+      "DIR/{frames,detections,tracks,timings}.csv and run.json (doc/runner_output.md).\n\n"
+      "  --out DIR               output folder (required; created)\n"
+      "  --variant V             integrated | seg_hog | haar | hog_full (default integrated)\n"
+      "  --config-dir DIR        stage YAML files (default %s)\n"
+      "  --segmentation-mode M   paper | robust (overrides segmentation.yaml)\n"
+      "  --association A         paper | global (overrides tracker.yaml)\n"
+      "  --haar-async            run the Haar fallback in its worker thread as the nodelet\n"
+      "                          does (default: synchronous, deterministic)\n"
+      "  --rgb-topic T           default %s\n"
+      "  --depth-topic T         default %s\n"
+      "  --camera-info-topic T   default %s (else camera.yaml's fallback)\n"
+      "  --odom-topic T          default %s\n"
+      "  --pair-tolerance MS     max |stamp difference| of a depth/RGB pair (default 20)\n"
+      "  --max-frames N          stop after N processed frames\n"
+      "  --bag-out FILE          also write /pdt/detections, /pdt/tracks and\n"
+      "                          /mbot_person_estimated_data to this bag\n"
+      "  --quiet                 no progress bar, warnings or summary\n"
+      "  --help                  this text\n"
+      "Exit codes: 0 done, 1 bad arguments or configuration, 2 missing or corrupt bag.\n",
+      PDT_CONFIG_DIR, t.rgb.c_str(), t.depth.c_str(), t.camera_info.c_str(), t.odom.c_str());
+}
+
+// Returns 0 to go on, else the exit code.
+int parse(int argc, char** argv, Options& o) {
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&](std::string& dst) {
+      if (i + 1 >= argc) throw std::invalid_argument(a + " needs a value");
+      dst = argv[++i];
+    };
+    std::string v;
+    if (a == "--help" || a == "-h") {
+      usage(stdout);
+      return -1;
+    } else if (a == "--out") { value(o.out);
+    } else if (a == "--bag-out") { value(o.bag_out);
+    } else if (a == "--config-dir") { value(o.config_dir);
+    } else if (a == "--variant") { value(o.variant);
+    } else if (a == "--segmentation-mode") { value(o.segmentation_mode);
+    } else if (a == "--association") { value(o.association);
+    } else if (a == "--rgb-topic") { value(o.topics.rgb);
+    } else if (a == "--depth-topic") { value(o.topics.depth);
+    } else if (a == "--camera-info-topic") { value(o.topics.camera_info);
+    } else if (a == "--odom-topic") { value(o.topics.odom);
+    } else if (a == "--pair-tolerance") { value(v); o.pair_tolerance_ms = std::stod(v);
+    } else if (a == "--max-frames") { value(v); o.max_frames = std::stol(v);
+    } else if (a == "--haar-async") { o.haar_async = true;
+    } else if (a == "--quiet") { o.quiet = true;
+    } else if (!a.empty() && a[0] == '-') { throw std::invalid_argument("unknown option " + a);
+    } else if (o.bag.empty()) { o.bag = a;
+    } else { throw std::invalid_argument("more than one BAG given: " + a);
+    }
+  }
+  if (o.bag.empty() || o.out.empty()) throw std::invalid_argument("BAG and --out are required");
+  if (!pdt::variantFromString(o.variant)) throw std::invalid_argument("unknown variant " + o.variant);
+  if (!o.segmentation_mode.empty() && o.segmentation_mode != "paper" && o.segmentation_mode != "robust")
+    throw std::invalid_argument("--segmentation-mode must be paper or robust");
+  if (!o.association.empty() && o.association != "paper" && o.association != "global")
+    throw std::invalid_argument("--association must be paper or global");
+  if (!(o.pair_tolerance_ms >= 0.0)) throw std::invalid_argument("--pair-tolerance must be >= 0");
+  return 0;
+}
+
+std::string absolute(const std::string& path) {
+  char buf[PATH_MAX];
+  return ::realpath(path.c_str(), buf) ? std::string(buf) : path;
+}
+
+std::string num(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%.6g", v);
+  return buf;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options opt;
+  try {
+    if (parse(argc, argv, opt) != 0) return 0;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "pdt_offline: %s (see --help)\n", e.what());
+    return 1;
+  }
+  ros::Time::init();
+  cv::setNumThreads(1);  // deterministic and comparable with the nodelets' one-thread budget
+  const pdt::Variant variant = *pdt::variantFromString(opt.variant);
+  pdt::PipelineConfig config;
+  try {
+    config = pdt::loadPipelineConfig(opt.config_dir);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "pdt_offline: configuration: %s\n", e.what());
+    return 1;
+  }
+  if (!opt.segmentation_mode.empty()) {
+    config.detector.segmentation.mode = opt.segmentation_mode == "paper"
+                                            ? pdt::SegmentationMode::kPaper
+                                            : pdt::SegmentationMode::kRobust;
+  }
+  if (!opt.association.empty()) {
+    config.tracker.association.mode = opt.association == "paper" ? pdt::AssociationMode::kPaper
+                                                                 : pdt::AssociationMode::kGlobal;
+  }
+  config.detector.haar.asynchronous = opt.haar_async;
+
+  std::unique_ptr<pdt::BagInput> input;
+  pdt::OdometryHistory odometry(pdt::OdometryHistoryParams{
+      config.node.odom_stale_time, config.node.reset_backwards_time,
+      std::numeric_limits<double>::infinity()});
+  try {
+    input = std::make_unique<pdt::BagInput>(opt.bag, opt.topics, opt.pair_tolerance_ms * 1e-3);
+    input->loadOdometry(odometry);
+    input->loadStaticTransforms();
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "pdt_offline: %s\n", e.what());
+    return 2;
+  }
+  if (input->counts().depth == 0) {
+    std::fprintf(stderr, "pdt_offline: %s has no messages on %s (see --depth-topic)\n",
+                 opt.bag.c_str(), opt.topics.depth.c_str());
+    return 2;
+  }
+  std::unique_ptr<pdt::Pipeline> pipeline;
+  std::unique_ptr<pdt::RunWriter> writer;
+  rosbag::Bag bag_out;
+  try {
+    pipeline = std::make_unique<pdt::Pipeline>(config, variant, *input);
+    writer = std::make_unique<pdt::RunWriter>(opt.out);
+    if (!opt.bag_out.empty()) {
+      bag_out.open(opt.bag_out, rosbag::bagmode::Write);
+      bag_out.setCompression(rosbag::compression::LZ4);
+    }
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "pdt_offline: %s\n", e.what());
+    return 1;
+  }
+  if (odometry.empty() && !opt.quiet) {
+    std::fprintf(stderr, "warning: no odometry on %s: tracking without ego-motion\n",
+                 opt.topics.odom.c_str());
+  }
+
+  const std::size_t total = opt.max_frames >= 0
+      ? std::min<std::size_t>(input->counts().depth, static_cast<std::size_t>(opt.max_frames))
+      : input->counts().depth;
+  pdt::ProgressBar bar(total, !opt.quiet);
+  pdt::RunSummary summary;
+  std::map<std::string, std::size_t> mounting_used;
+  std::size_t camera_info_frames = 0;
+  const auto t0 = std::chrono::steady_clock::now();
+  std::uint64_t index = 0;
+  try {
+    input->forEachFrame([&](const pdt::RgbdFrame& frame) {
+      const pdt::OdometryInput odom = odometry.at(frame.depth->header.stamp.toSec());
+      std::string skip;
+      const auto out = pipeline->process(frame, odom, index, skip);
+      if (!out) {
+        if (summary.skipped[skip]++ == 0 && !opt.quiet) {
+          std::fprintf(stderr, "\nwarning: frame at %.3f skipped: %s (further ones counted)\n",
+                       frame.depth->header.stamp.toSec(), skip.c_str());
+        }
+        return true;
+      }
+      const pdt::Tracker& tracker = pipeline->session().tracker();
+      const double now = frame.depth->header.stamp.toSec();
+      writer->write(out->record, out->detections, tracker.tracks(), now);
+      summary.addFrame(out->record, out->detections, tracker.tracks());
+      if (!odom.valid) ++summary.notes["no odometry"];
+      if (out->outcome == pdt::FrameOutcome::kOutOfOrder) ++summary.notes["out-of-order"];
+      if (out->outcome == pdt::FrameOutcome::kReset) ++summary.notes["tracker resets"];
+      ++mounting_used[out->mounting];
+      camera_info_frames += out->camera_info_used ? 1 : 0;
+      if (bag_out.isOpen()) {
+        const ros::Time stamp = frame.depth->header.stamp;
+        bag_out.write("/pdt/detections", stamp, out->detections);
+        if (out->record.tracked) {
+          pdt::TrackedPersonArray tracks;
+          tracks.header = out->detections.header;
+          for (const pdt::Track& t : tracker.tracks()) {
+            tracks.tracks.emplace_back();
+            pdt::tracker_msgs::fillTrackedPerson(tracks.tracks.back(), t, t.kf.x, t.kf.P, now);
+          }
+          bag_out.write("/pdt/tracks", stamp, tracks);
+          bag_out.write("/mbot_person_estimated_data", stamp,
+                        *pipeline->session().estimate(tracks.header));
+        }
+      }
+      ++index;
+      bar.update(index);
+      return opt.max_frames < 0 || static_cast<long>(index) < opt.max_frames;
+    });
+  } catch (const std::exception& e) {
+    bar.finish(index);
+    std::fprintf(stderr, "pdt_offline: reading %s failed after %llu frames: %s\n",
+                 opt.bag.c_str(), static_cast<unsigned long long>(index), e.what());
+    return 2;
+  }
+  bar.finish(index);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (bag_out.isOpen()) bag_out.close();
+
+  const pdt::InputCounts& c = input->counts();
+  const bool segments = variant == pdt::Variant::kIntegrated || variant == pdt::Variant::kSegHog;
+  const auto mode = config.detector.segmentation.mode == pdt::SegmentationMode::kPaper ? "paper" : "robust";
+  const auto assoc = config.tracker.association.mode == pdt::AssociationMode::kPaper ? "paper" : "global";
+  std::vector<std::pair<std::string, std::string>> mounts, skipped;
+  for (const auto& [k, n] : mounting_used) mounts.emplace_back(k, std::to_string(n));
+  for (const auto& [k, n] : summary.skipped) skipped.emplace_back(k, std::to_string(n));
+  using pdt::jsonString;
+  const std::vector<std::pair<std::string, std::string>> cfg = {
+      {"config_dir", jsonString(absolute(opt.config_dir))},
+      {"rgb_topic", jsonString(opt.topics.rgb)}, {"depth_topic", jsonString(opt.topics.depth)},
+      {"camera_info_topic", jsonString(opt.topics.camera_info)},
+      {"odom_topic", jsonString(opt.topics.odom)},
+      {"pair_tolerance_ms", num(opt.pair_tolerance_ms)},
+      {"haar_asynchronous", opt.haar_async ? "true" : "false"},
+      {"max_frames", std::to_string(opt.max_frames)},
+      {"hog_model_path", jsonString(config.detector.hog.model_path)}};
+  const std::vector<std::pair<std::string, std::string>> counts = {
+      {"depth_messages", std::to_string(c.depth)}, {"rgb_messages", std::to_string(c.rgb)},
+      {"unpaired_depth", std::to_string(c.unpaired_depth)},
+      {"unpaired_rgb", std::to_string(c.unpaired_rgb)},
+      {"odometry_messages", std::to_string(c.odometry)},
+      {"frames_without_odometry", std::to_string(summary.notes.count("no odometry") ? summary.notes.at("no odometry") : 0)},
+      {"frames_with_camera_info", std::to_string(camera_info_frames)},
+      {"mounting", pdt::jsonObject(mounts, 3)}, {"skipped", pdt::jsonObject(skipped, 3)}};
+  try {
+    writer->writeRunJson({{"bag", jsonString(absolute(opt.bag))},
+                          {"variant", jsonString(opt.variant)},
+                          {"segmentation_mode", segments ? jsonString(mode) : "null"},
+                          {"association", jsonString(assoc)},
+                          {"frames", std::to_string(index)},
+                          {"config", pdt::jsonObject(cfg, 2)},
+                          {"counts", pdt::jsonObject(counts, 2)},
+                          {"wall_time_s", num(wall)}});
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "pdt_offline: %s\n", e.what());
+    return 1;
+  }
+  if (!opt.quiet) {
+    std::fprintf(stderr, "%s: variant %s, segmentation %s, association %s -> %s\n",
+                 opt.bag.c_str(), opt.variant.c_str(), segments ? mode : "-", assoc,
+                 opt.out.c_str());
+    std::fprintf(stderr, "input              %zu depth, %zu rgb msgs; %zu unpaired depth, "
+                 "%zu unpaired rgb; %zu odometry; camera_info in %zu frames; mounting",
+                 c.depth, c.rgb, c.unpaired_depth, c.unpaired_rgb, c.odometry, camera_info_frames);
+    for (const auto& [k, n] : mounting_used) std::fprintf(stderr, " %s:%zu", k.c_str(), n);
+    std::fprintf(stderr, "\n");
+    summary.print(stderr, wall);
+  }
+  return 0;
+}

@@ -1,0 +1,59 @@
+// The offline runner's output folder (doc/runner_output.md; read by scripts/pdt_eval/runner.py):
+// frames.csv, detections.csv, tracks.csv, timings.csv and run.json.
+#pragma once
+
+#include <cstdint>
+#include <cstdio>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "pdt/DetectedPersonArray.h"
+#include "pdt/core/tracker.h"
+
+namespace pdt {
+
+struct StageTimes {  // ms, wall time; nullopt = the stage does not exist in this variant
+  std::optional<double> segmentation, filter, hog, haar;
+  double detector = 0.0, tracker = 0.0, total = 0.0;
+};
+
+struct FrameRecord {
+  std::uint64_t frame = 0;
+  std::uint64_t stamp_ns = 0;
+  OdometryInput odom;
+  std::optional<int> n_blobs, n_accepted;  // nullopt for the full-frame baselines
+  bool haar_requested = false;
+  bool tracked = true;  // false: the tracker dropped the frame (no track rows)
+  StageTimes times;
+};
+
+class RunWriter {
+ public:
+  // Creates `dir` (and parents). Throws std::runtime_error when a file cannot be opened.
+  explicit RunWriter(const std::string& dir);
+  ~RunWriter();
+  RunWriter(const RunWriter&) = delete;
+  RunWriter& operator=(const RunWriter&) = delete;
+
+  void write(const FrameRecord& rec, const DetectedPersonArray& dets,
+             const std::vector<Track>& tracks, double now);
+  // run.json: `fields` are ready JSON values (use jsonString for strings), in this order.
+  void writeRunJson(const std::vector<std::pair<std::string, std::string>>& fields) const;
+
+ private:
+  std::string dir_;
+  std::FILE* frames_ = nullptr;
+  std::FILE* detections_ = nullptr;
+  std::FILE* tracks_ = nullptr;
+  std::FILE* timings_ = nullptr;
+};
+
+std::string jsonString(const std::string& s);
+std::string jsonObject(const std::vector<std::pair<std::string, std::string>>& fields,
+                       int indent = 1);
+const char* layerName(std::uint8_t detector);  // DetectedPerson::DETECTOR_* -> hog|haar|depth
+const char* stateName(TrackState state);       // tentative | confirmed | coasting
+
+}  // namespace pdt

@@ -1,0 +1,51 @@
+// Robot pose at a frame stamp from odometry messages: the interpolation the tracker
+// nodelet and the offline runner share (pdt/core/odometry_history.h).
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "pdt/core/odometry_history.h"
+
+namespace {
+
+TEST(OdometryHistory, InterpolatesPositionAndYawAcrossPi) {
+  pdt::OdometryHistory h;
+  ASSERT_TRUE(h.add(1.0, pdt::Pose2D{0.0, 0.0, M_PI - 0.1}));
+  ASSERT_TRUE(h.add(2.0, pdt::Pose2D{1.0, 2.0, -M_PI + 0.1}));  // +0.2 rad through pi
+  const pdt::OdometryInput o = h.at(1.25);
+  ASSERT_TRUE(o.valid);
+  EXPECT_NEAR(o.pose.x, 0.25, 1e-12);
+  EXPECT_NEAR(o.pose.y, 0.5, 1e-12);
+  EXPECT_NEAR(pdt::wrapAngle(o.pose.yaw - (M_PI - 0.05)), 0.0, 1e-12);
+  EXPECT_NEAR(h.at(1.0).pose.x, 0.0, 1e-12);  // exactly on a message
+}
+
+TEST(OdometryHistory, HeldWhileFreshThenInvalid) {
+  pdt::OdometryHistory h(pdt::OdometryHistoryParams{0.5, 1.0, 5.0});
+  h.add(1.0, pdt::Pose2D{0.0, 0.0, 0.0});
+  h.add(2.0, pdt::Pose2D{1.0, 0.0, 0.0});
+  EXPECT_TRUE(h.at(2.4).valid);
+  EXPECT_DOUBLE_EQ(h.at(2.4).pose.x, 1.0);
+  EXPECT_FALSE(h.at(2.6).valid);   // stale
+  EXPECT_FALSE(h.at(0.9).valid);   // before the first message
+  EXPECT_FALSE(pdt::OdometryHistory().at(1.0).valid);
+}
+
+TEST(OdometryHistory, DuplicatesIgnoredRestartClears) {
+  pdt::OdometryHistory h(pdt::OdometryHistoryParams{0.5, 1.0, 5.0});
+  h.add(10.0, pdt::Pose2D{1.0, 0.0, 0.0});
+  EXPECT_FALSE(h.add(10.0, pdt::Pose2D{5.0, 0.0, 0.0}));
+  EXPECT_FALSE(h.add(9.5, pdt::Pose2D{5.0, 0.0, 0.0}));  // small step back: dropped
+  EXPECT_TRUE(h.add(2.0, pdt::Pose2D{7.0, 0.0, 0.0}));   // bag restart
+  EXPECT_EQ(h.size(), 1u);
+  EXPECT_DOUBLE_EQ(h.at(2.0).pose.x, 7.0);
+}
+
+TEST(OdometryHistory, KeepWindowDropsOldPoses) {
+  pdt::OdometryHistory h(pdt::OdometryHistoryParams{0.5, 1.0, 5.0});
+  for (int i = 0; i <= 100; ++i) h.add(0.1 * i, pdt::Pose2D{0.1 * i, 0.0, 0.0});
+  EXPECT_FALSE(h.at(1.0).valid);  // older than 5 s before the newest (10 s)
+  EXPECT_TRUE(h.at(6.0).valid);
+}
+
+}  // namespace
