@@ -6,7 +6,7 @@
 hog:
   # opencv_default (Dalal-Triggs INRIA people detector), file (our SVM from
   # scripts/train_hog_svm.py at model_path) or both (either fires) (default opencv_default).
-  model: opencv_default
+  model: both
   # Model file for file / both; a relative path is relative to the package (default "").
   model_path: models/hog_svm_pdt.yml
   # SVM margin above which a window is a person, no unit (default 0.0).

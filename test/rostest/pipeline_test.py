@@ -1,0 +1,153 @@
+#!/usr/bin/env python3
+"""Rostest: a generated bag through the full nodelet graph gives detections and tracks on
+the ground-truth people, and the offline runner computes the same detections.
+
+The bounds below are regression floors for the short demo sequence (measured on it with
+margin), not the project's accuracy targets, which the evaluation benchmark reports.
+"""
+
+import csv
+import glob
+import os
+import subprocess
+import sys
+import tempfile
+import threading
+import time
+import unittest
+
+import numpy as np
+import rospy
+import rostest
+from scipy.optimize import linear_sum_assignment
+
+from pdt.msg import DetectedPersonArray, MBOTpersonGTData, PersonGroundTruthArray
+from pdt.msg import TrackedPersonArray
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+SCRIPTS = os.path.join(HERE, "..", "..", "scripts")
+MATCH_M = 0.5          # a detection is on a person within 0.5 m on the ground (per instance)
+MIN_VISIBLE = 0.5      # GT persons counted as "must detect": at least half the body visible
+MAX_RANGE_M = 5.0      # ... and within 5 m of the robot
+
+
+def counted(person):
+    dist = float(np.hypot(person.position_robot.x, person.position_robot.y))
+    return person.in_view and person.visible_fraction >= MIN_VISIBLE and dist <= MAX_RANGE_M
+
+
+def match(gt_xy, det_xy):
+    """One-to-one matches within MATCH_M: number of matched pairs."""
+    if len(gt_xy) == 0 or len(det_xy) == 0:
+        return 0
+    cost = np.linalg.norm(np.asarray(gt_xy)[:, None, :] - np.asarray(det_xy)[None, :, :], axis=2)
+    rows, cols = linear_sum_assignment(np.where(cost <= MATCH_M, cost, 1e6))
+    return int(np.sum(cost[rows, cols] <= MATCH_M))
+
+
+class PipelineTest(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        rospy.init_node("pipeline_test")
+        cls.tmp = tempfile.mkdtemp(prefix="pdt_pipeline_")
+        subprocess.run([sys.executable, os.path.join(SCRIPTS, "pdt_generate"),
+                        rospy.get_param("~scenario"), "--split", "eval", "--quiet",
+                        "--duration", str(rospy.get_param("~duration")), "--out", cls.tmp],
+                       check=True, stdout=subprocess.DEVNULL)
+        cls.bag = glob.glob(os.path.join(cls.tmp, "*.bag"))[0]
+        cls.lock = threading.Lock()
+        cls.gt, cls.dets, cls.tracks, cls.estimates = {}, {}, {}, []
+        rospy.Subscriber("/pdt/gt/persons", PersonGroundTruthArray, cls.keep(cls.gt), queue_size=50)
+        rospy.Subscriber("/pdt/detections", DetectedPersonArray, cls.keep(cls.dets), queue_size=50)
+        rospy.Subscriber("/pdt/tracks", TrackedPersonArray, cls.keep(cls.tracks), queue_size=50)
+        rospy.Subscriber("/mbot_person_estimated_data", MBOTpersonGTData,
+                         lambda m: cls.estimates.append(m), queue_size=50)
+        deadline = time.time() + 60.0
+        while "/pdt/tracks" not in dict(rospy.get_published_topics()):
+            if time.time() > deadline:
+                raise RuntimeError("the tracker nodelet never advertised /pdt/tracks")
+            time.sleep(0.2)
+        time.sleep(2.0)
+        subprocess.run(["rosbag", "play", "-q", "-r", str(rospy.get_param("~rate")), cls.bag],
+                       check=True)
+        time.sleep(3.0)
+
+    @classmethod
+    def keep(cls, table):
+        def callback(msg):
+            with cls.lock:
+                table[msg.header.stamp.to_nsec()] = msg
+        return callback
+
+    def test_1_every_frame_detected_on(self):
+        frames = len(self.gt)
+        self.assertGreater(frames, 100)
+        self.assertGreaterEqual(len(self.dets), 0.95 * frames,
+                                f"detector output for {len(self.dets)} of {frames} frames")
+
+    def test_2_detections_on_ground_truth_people(self):
+        tp = fp = relevant = 0
+        for stamp, dets in self.dets.items():
+            if stamp not in self.gt:
+                continue
+            persons = self.gt[stamp].persons
+            must = [(p.position_robot.x, p.position_robot.y) for p in persons if counted(p)]
+            anyone = [(p.position_robot.x, p.position_robot.y) for p in persons if p.in_view]
+            det_xy = [(d.position.x, d.position.y) for d in dets.detections]
+            self.assertEqual(dets.header.frame_id, "base_link")
+            relevant += len(must)
+            tp += match(must, det_xy)
+            # A detection is false if it is on nobody in view (partly visible people count).
+            fp += len(det_xy) - match(anyone, det_xy)
+        precision = tp / max(tp + fp, 1)
+        recall = tp / max(relevant, 1)
+        rospy.loginfo("pipeline rostest: TP %d FP %d relevant %d precision %.3f recall %.3f",
+                      tp, fp, relevant, precision, recall)
+        self.assertGreater(relevant, 50)
+        self.assertGreaterEqual(precision, 0.9)
+        self.assertGreaterEqual(recall, 0.9)
+
+    def test_3_confirmed_tracks_follow_people(self):
+        stamps = sorted(s for s in self.tracks if s in self.gt)
+        self.assertGreater(len(stamps), 100)
+        matched = total = 0
+        for stamp in stamps[len(stamps) // 3:]:
+            must = [(p.position_robot.x, p.position_robot.y)
+                    for p in self.gt[stamp].persons if counted(p)]
+            confirmed = [(t.position.x, t.position.y) for t in self.tracks[stamp].tracks
+                         if t.state == t.STATE_CONFIRMED]
+            total += len(must)
+            matched += match(must, confirmed)
+        rospy.loginfo("pipeline rostest: %d of %d visible GT persons under a confirmed track",
+                      matched, total)
+        self.assertGreaterEqual(matched, 0.9 * total)
+        self.assertTrue(any(e.foundperson for e in self.estimates),
+                        "no estimate on mbot_person_estimated_data had foundperson")
+
+    def test_4_offline_runner_matches_nodelet_graph(self):
+        runner = os.path.join(os.environ.get("PDT_WS_DEVEL", ""), "lib", "pdt", "pdt_offline")
+        if not os.path.exists(runner):
+            runner = subprocess.run(["catkin_find", "--first-only", "pdt", "pdt_offline"],
+                                    capture_output=True, text=True).stdout.strip()
+        self.assertTrue(runner and os.path.exists(runner), "pdt_offline not built")
+        out = os.path.join(self.tmp, "run")
+        subprocess.run([runner, self.bag, "--out", out, "--quiet"], check=True)
+        offline = {}
+        with open(os.path.join(out, "detections.csv")) as f:
+            for row in csv.DictReader(f):
+                offline.setdefault(int(row["stamp_ns"]), []).append(
+                    (float(row["x"]), float(row["y"])))
+        compared = 0
+        for stamp, dets in self.dets.items():
+            graph = sorted((round(d.position.x, 3), round(d.position.y, 3))
+                           for d in dets.detections)
+            mine = sorted((round(x, 3), round(y, 3)) for x, y in offline.get(stamp, []))
+            self.assertEqual(len(graph), len(mine), f"frame {stamp}: {graph} vs {mine}")
+            np.testing.assert_allclose(np.array(graph).reshape(-1, 2),
+                                       np.array(mine).reshape(-1, 2), atol=2e-3)
+            compared += 1
+        self.assertGreater(compared, 100)
+
+
+if __name__ == "__main__":
+    rostest.rosrun("pdt", "pipeline_plays_bag", PipelineTest)
