@@ -81,9 +81,19 @@ install(TARGETS pdt_core pdt_nodelets pdt_offline ${PDT_BENCH_TARGETS}
 install(DIRECTORY include/pdt/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 install(DIRECTORY config launch models DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
-install(DIRECTORY scripts/pdt_synth DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/scripts)
-#TMP catkin_install_python(PROGRAMS scripts/pdt_generate scripts/pdt_contact_sheet
-#TMP  DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+# Python tools: launchers next to the packages they import (each adds its own folder to
+# sys.path), so they run from the install space as from the source tree.
+catkin_install_python(PROGRAMS
+  scripts/bench_generate.py
+  scripts/bench_render.py
+  scripts/pdt_contact_sheet
+  scripts/pdt_evaluate
+  scripts/pdt_generate
+  scripts/train_hog_svm.py
+  DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(DIRECTORY scripts/pdt_eval scripts/pdt_hog scripts/pdt_synth
+  DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
+  PATTERN __pycache__ EXCLUDE)
 
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)

@@ -65,7 +65,8 @@ std::vector<BaselineHit> FullFrameHog::detect(const cv::Mat& bgr) const {
   if (s < 1.0) cv::resize(bgr, img, cv::Size(), s, s, cv::INTER_AREA);
   std::vector<cv::Rect> rects;
   std::vector<double> weights;
-  hog_.detectMultiScale(img, rects, weights, params_.hit_threshold, cv::Size(8, 8), cv::Size(),
+  hog_.detectMultiScale(img, rects, weights, params_.hit_threshold, cv::Size(8, 8),
+                        cv::Size(params_.padding, params_.padding),
                         params_.pyramid_scale, params_.group_threshold);
   std::vector<BaselineHit> out;
   const cv::Rect bounds(0, 0, bgr.cols, bgr.rows);

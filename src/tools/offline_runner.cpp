@@ -258,7 +258,9 @@ int main(int argc, char** argv) {
       {"pair_tolerance_ms", num(opt.pair_tolerance_ms)},
       {"haar_asynchronous", opt.haar_async ? "true" : "false"},
       {"max_frames", std::to_string(opt.max_frames)},
-      {"hog_model_path", jsonString(config.detector.hog.model_path)}};
+      {"hog_model", jsonString(config.detector.hog.model == pdt::HogModel::kOpenCvDefault ? "opencv_default"
+                               : config.detector.hog.model == pdt::HogModel::kFile ? "file" : "both")},
+      {"hog_model_path", jsonString(absolute(config.detector.hog.model_path))}};
   const std::vector<std::pair<std::string, std::string>> counts = {
       {"depth_messages", std::to_string(c.depth)}, {"rgb_messages", std::to_string(c.rgb)},
       {"unpaired_depth", std::to_string(c.unpaired_depth)},

@@ -121,10 +121,11 @@ TEST(FullFrameBaselines, HogFindsPeopleInFivePeople) {
   }
   std::printf("full-frame HOG: %zu boxes on five_people.pcd, %d with a ground point\n",
               hits.size(), projected);
-  // Measured: see the report; several of the five are partly occluded or cut.
-  EXPECT_GE(static_cast<int>(hits.size()), 2);
-  EXPECT_LE(static_cast<int>(hits.size()), 8);
-  EXPECT_GE(projected, 2);
+  // Measured (OpenCV 4.6): 3 boxes, on the three people in the middle; the two at the image
+  // borders (cut at the knees and by the side) are not found. No box without a person.
+  EXPECT_GE(static_cast<int>(hits.size()), 3);
+  EXPECT_LE(static_cast<int>(hits.size()), 5);
+  EXPECT_GE(projected, 3);
 }
 
 }  // namespace

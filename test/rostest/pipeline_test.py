@@ -19,10 +19,13 @@ import unittest
 import numpy as np
 import rospy
 import rostest
+from pdt.msg import (
+    DetectedPersonArray,
+    MBOTpersonGTData,
+    PersonGroundTruthArray,
+    TrackedPersonArray,
+)
 from scipy.optimize import linear_sum_assignment
-
-from pdt.msg import DetectedPersonArray, MBOTpersonGTData, PersonGroundTruthArray
-from pdt.msg import TrackedPersonArray
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 SCRIPTS = os.path.join(HERE, "..", "..", "scripts")

@@ -49,8 +49,9 @@ std::optional<PersonDetection> boxToPerson(const cv::Rect& box, const BoxCore& c
                                            DetectorLayer layer, double confidence,
                                            const BoxToPersonParams& params = {});
 
-// Full-frame HOG as a fair classic baseline: OpenCV's Dalal-Triggs people detector with its
-// own defaults (stride 8, pyramid step 1.05, grouping 2) on the FULL-resolution image,
+// Full-frame HOG as a fair classic baseline: OpenCV's Dalal-Triggs people detector with the
+// settings of OpenCV's peopledetect sample (stride 8, padding 32, pyramid step 1.05,
+// grouping 2) on the FULL-resolution image,
 // because at half resolution a 1.7 m person farther than ~4.6 m is shorter than the 96 px
 // body of the 64x128 window and would be missed by construction; image_scale < 1 is there
 // for timing experiments only.
@@ -59,6 +60,10 @@ struct FullFrameHogParams {
   double hit_threshold = 0.0;   // SVM margin (default 0, OpenCV's)
   double pyramid_scale = 1.05;  // (default 1.05, OpenCV's)
   int group_threshold = 2;      // rectangle grouping (default 2, OpenCV's)
+  // Image padding, px (default 32, as OpenCV's classic peopledetect sample): without it a
+  // person whose feet are cut by the image border is missed (five_people.pcd: 1 box at
+  // padding 0, 3 of the 5 people at 16 or 32).
+  int padding = 32;
   // The 64x128 window has ~16 px margins around the body; boxes are shrunk as OpenCV's
   // peopledetect sample does (x + 10 %, y + 7 %, 80 % of the size) to the body's extent.
   bool tighten = true;
