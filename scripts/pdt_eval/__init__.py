@@ -9,4 +9,6 @@ Modules:
 - plots, report: figures, report.md, summary.json; the CLI is scripts/pdt_evaluate.
 """
 
-VARIANTS = ("integrated", "seg_hog", "haar", "hog_full")
+VARIANTS = (
+    "integrated", "seg_hog", "integrated_paperseg", "seg_hog_paperseg", "haar", "hog_full",
+)

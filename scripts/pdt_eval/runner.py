@@ -116,6 +116,9 @@ def read_run(path: str | Path) -> Run:
     for c in ("x", "y"):
         trk[c] = pd.to_numeric(trk[c], errors="coerce")
     variant = str(meta.get("variant") or path.name)
+    # The paper-mode segmentation is a method of its own in every table ("_paperseg").
+    if meta.get("segmentation_mode") == "paper" and variant in ("integrated", "seg_hog"):
+        variant += "_paperseg"
     return Run(path, variant, meta, tables["frames"], det, trk, tables["timings"], missing)
 
 

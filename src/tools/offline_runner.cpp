@@ -34,6 +34,7 @@ struct Options {
   pdt::BagTopics topics;
   double pair_tolerance_ms = 20.0;
   long max_frames = -1;
+  long stride = 1;
   bool quiet = false, haar_async = false;
 };
 
@@ -56,6 +57,8 @@ void usage(std::FILE* f) {
       "  --odom-topic T          default %s\n"
       "  --pair-tolerance MS     max |stamp difference| of a depth/RGB pair (default 20)\n"
       "  --max-frames N          stop after N processed frames\n"
+      "  --stride N              process every Nth RGB-D frame only (default 1; the slow\n"
+      "                          full-frame baselines use it on long splits)\n"
       "  --bag-out FILE          also write /pdt/detections, /pdt/tracks and\n"
       "                          /mbot_person_estimated_data to this bag\n"
       "  --quiet                 no progress bar, warnings or summary\n"
@@ -87,6 +90,7 @@ int parse(int argc, char** argv, Options& o) {
     } else if (a == "--camera-info-topic") { value(o.topics.camera_info);
     } else if (a == "--odom-topic") { value(o.topics.odom);
     } else if (a == "--pair-tolerance") { value(v); o.pair_tolerance_ms = std::stod(v);
+    } else if (a == "--stride") { value(v); o.stride = std::max(1L, std::stol(v));
     } else if (a == "--max-frames") { value(v); o.max_frames = std::stol(v);
     } else if (a == "--haar-async") { o.haar_async = true;
     } else if (a == "--quiet") { o.quiet = true;
@@ -183,17 +187,20 @@ int main(int argc, char** argv) {
                  opt.topics.odom.c_str());
   }
 
+  const std::size_t strided = (input->counts().depth + opt.stride - 1) / opt.stride;
   const std::size_t total = opt.max_frames >= 0
-      ? std::min<std::size_t>(input->counts().depth, static_cast<std::size_t>(opt.max_frames))
-      : input->counts().depth;
+      ? std::min<std::size_t>(strided, static_cast<std::size_t>(opt.max_frames))
+      : strided;
   pdt::ProgressBar bar(total, !opt.quiet);
   pdt::RunSummary summary;
   std::map<std::string, std::size_t> mounting_used;
   std::size_t camera_info_frames = 0;
   const auto t0 = std::chrono::steady_clock::now();
   std::uint64_t index = 0;
+  std::uint64_t seen = 0;
   try {
     input->forEachFrame([&](const pdt::RgbdFrame& frame) {
+      if (seen++ % static_cast<std::uint64_t>(opt.stride) != 0) return true;
       const pdt::OdometryInput odom = odometry.at(frame.depth->header.stamp.toSec());
       std::string skip;
       const auto out = pipeline->process(frame, odom, index, skip);
@@ -258,6 +265,7 @@ int main(int argc, char** argv) {
       {"pair_tolerance_ms", num(opt.pair_tolerance_ms)},
       {"haar_asynchronous", opt.haar_async ? "true" : "false"},
       {"max_frames", std::to_string(opt.max_frames)},
+      {"stride", std::to_string(opt.stride)},
       {"hog_model", jsonString(config.detector.hog.model == pdt::HogModel::kOpenCvDefault ? "opencv_default"
                                : config.detector.hog.model == pdt::HogModel::kFile ? "file" : "both")},
       {"hog_model_path", jsonString(absolute(config.detector.hog.model_path))}};
