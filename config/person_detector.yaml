@@ -9,8 +9,10 @@ hog:
   model: both
   # Model file for file / both; a relative path is relative to the package (default "").
   model_path: models/hog_svm_pdt.yml
-  # SVM margin above which a window is a person, no unit (default 0.0).
-  hit_threshold: 0.0
+  # SVM margin above which a window is a person, no unit (default 0.0 in the core; 0.6
+  # here: the smallest margin with per-instance precision >= 0.99 on the TRAINING split,
+  # chosen by scripts/tune_hog_threshold.py, which prints the whole sweep).
+  hit_threshold: 0.6
   # Skip the remaining scales after a person hit (default true).
   stop_at_first_hit: true
   # Window positions searched each side of the expected spot, in 8-px strides (default 0).
@@ -57,3 +59,8 @@ depth_noise_coeff: 1.425e-3
 lateral_noise_base: 0.03
 lateral_noise_per_m: 0.01
 body_noise: 0.05
+# Torso colour histogram sent with each detection for the tracker's appearance cue
+# (default true); only pixels within appearance_depth_band of the person's depth count,
+# metres (default 0.3).
+appearance: true
+appearance_depth_band: 0.3

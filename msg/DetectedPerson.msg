@@ -17,3 +17,6 @@ uint32 bbox_x                 # left column of the pixel bounding box, pixels
 uint32 bbox_y                 # top row, pixels
 uint32 bbox_width             # width, pixels
 uint32 bbox_height            # height, pixels
+# Torso appearance for the tracker's association: hue-saturation histogram, 8 hue x 8
+# saturation bins, row-major, L1-normalised, no unit. Empty when not computed.
+float32[] appearance

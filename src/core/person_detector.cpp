@@ -1,10 +1,14 @@
 #include "pdt/core/person_detector.h"
 
+#include <opencv2/imgproc.hpp>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+
+#include "pdt/core/track_matching.h"
 
 namespace pdt {
 
@@ -234,8 +238,29 @@ PersonDetectionResult PersonDetector::classify(
     }
   }
   out.persons = suppress(std::move(found));
+  if (params_.appearance) {
+    for (PersonDetection& d : out.persons) addAppearance(bgr, depth, d);
+  }
   out.timings.total = msSince(t_start);
   return out;
+}
+
+void PersonDetector::addAppearance(const cv::Mat& bgr, const cv::Mat& depth,
+                                   PersonDetection& d) {
+  // HOG and blob boxes span head to feet (or the visible part); Haar boxes head and
+  // shoulders. The middle band is clothing in both; the box edges are background.
+  const cv::Rect& b = d.bbox;
+  const bool upper_body = d.layer == DetectorLayer::kHaar;
+  const cv::Rect torso(b.x + b.width / 4, b.y + b.height * (upper_body ? 5 : 2) / 10,
+                       b.width / 2, b.height * (upper_body ? 4 : 3) / 10);
+  const cv::Rect r = torso & cv::Rect(0, 0, depth.cols, depth.rows);
+  if (r.area() == 0) return;
+  appearance_mask_.create(depth.size(), CV_8UC1);
+  const float z = d.position_camera.z();
+  // NaN depth fails both bounds and is masked out.
+  cv::inRange(depth(r), z - params_.appearance_depth_band, z + params_.appearance_depth_band,
+              appearance_mask_(r));
+  d.appearance = torsoHistogram(bgr, r, appearance_mask_);
 }
 
 void PersonDetector::checkImages(const cv::Mat& bgr, const cv::Mat& depth) {

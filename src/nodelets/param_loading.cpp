@@ -193,6 +193,8 @@ PersonDetectorParams loadPersonDetectorParams(const ParamReader& r) {
   r.get("haar_min_width_m", p.haar_min_width_m);
   r.get("haar_max_width_m", p.haar_max_width_m);
   r.get("nms_ground_distance", p.nms_ground_distance);
+  r.get("appearance", p.appearance);
+  r.get("appearance_depth_band", p.appearance_depth_band);
   r.get("depth_noise_coeff", p.noise.depth_coeff);
   r.get("lateral_noise_base", p.noise.lateral_base);
   r.get("lateral_noise_per_m", p.noise.lateral_per_m);

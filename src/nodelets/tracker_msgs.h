@@ -44,7 +44,11 @@ inline Detection toDetection(const DetectedPerson& m, double camera_fx) {
     if (m.bbox_width > 0) d.width = m.bbox_width * z / camera_fx;
     if (m.bbox_height > 0) d.height = m.bbox_height * z / camera_fx;
   }
-  return d;  // no histogram field in the message: the appearance cue weighs 0
+  // 8x8 hue-saturation, as the detector computes it; anything else means "no cue".
+  if (m.appearance.size() == 64) {
+    d.histogram = cv::Mat(8, 8, CV_32F, const_cast<float*>(m.appearance.data())).clone();
+  }
+  return d;
 }
 
 inline void fillTrackedPerson(TrackedPerson& out, const Track& t, const Eigen::Vector4d& x,

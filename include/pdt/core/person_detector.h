@@ -46,6 +46,11 @@ struct PersonDetectorParams {
   // Non-maximum suppression: two detections closer than this on the floor are one person.
   float nms_ground_distance = 0.35f;  // m (default 0.35)
   MeasurementNoise noise;             // R of the reported ground point (sensor_model.h)
+  // Appearance cue for the tracker's association: a hue-saturation histogram of the torso
+  // (the band of the box between the shoulders and the hips), over the pixels within
+  // appearance_depth_band of the person's depth only, so the background does not leak in.
+  bool appearance = true;              // (default true)
+  float appearance_depth_band = 0.3f;  // m (default 0.3)
 };
 
 struct PersonDetection {
@@ -56,6 +61,7 @@ struct PersonDetection {
   Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();       // of position_base, m^2; z unset
   cv::Rect bbox;     // full-image pixels
   int blob = -1;     // index into PersonDetectionResult::blobs.accepted; -1 for Haar
+  cv::Mat appearance;  // torso histogram (8x8 CV_32F, L1 = 1); empty = none (see params)
 };
 
 struct DetectorTimings {  // ms, measured in the caller's thread
@@ -115,6 +121,7 @@ class PersonDetector {
                  PersonDetectionResult& out);
   std::vector<PersonDetection> suppress(std::vector<PersonDetection> found) const;
   static void checkImages(const cv::Mat& bgr, const cv::Mat& depth);
+  void addAppearance(const cv::Mat& bgr, const cv::Mat& depth, PersonDetection& d);
 
   PersonDetectorParams params_;
   HogClassifier hog_;
@@ -122,6 +129,7 @@ class PersonDetector {
   SegmentationResult seg_;  // buffers reused across frames
   Eigen::Isometry3f T_base_camera_ = Eigen::Isometry3f::Identity();  // of the current frame
   FloorEstimate floor_;  // of the current frame
+  cv::Mat appearance_mask_;  // full-size buffer; only each torso's region is written
   CameraMount2D mount_;
 };
 
