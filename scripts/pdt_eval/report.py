@@ -316,6 +316,27 @@ def scenario_rows(results: list[dict], ov: dict) -> list[list[str]]:
     return rows
 
 
+TIMING_STAGES = ("segmentation_ms", "filter_ms", "hog_ms", "haar_ms", "detector_ms",
+                 "tracker_ms", "total_ms")
+
+
+def timing_rows(results) -> list[list[str]]:
+    """Per method: median and p90 of each stage's ms per frame, pooled over scenarios."""
+    per_method: dict[str, list[pd.DataFrame]] = {}
+    for r in results:
+        for v, run in r["_runs"].items():
+            per_method.setdefault(v, []).append(run.timings)
+    rows = []
+    for v in sorted(per_method, key=_variant_key):
+        t = pd.concat(per_method[v], ignore_index=True)
+        cells = [plots.LABELS.get(v, v), str(len(t))]
+        for c in TIMING_STAGES:
+            x = pd.to_numeric(t[c], errors="coerce").dropna() if c in t else pd.Series([], float)
+            cells.append(f"{x.median():.2f} / {x.quantile(0.9):.2f}" if len(x) else "–")
+        rows.append(cells)
+    return rows
+
+
 def report_md(results, ov, figs, opt, skipped) -> str:
     L = ["# pdt evaluation report", ""]
     L += [f"Scenarios: {len(results)}; methods: {', '.join(ov)}. Match radius "
@@ -342,6 +363,10 @@ def report_md(results, ov, figs, opt, skipped) -> str:
     if hota_note:
         L += [f"HOTA not available: {hota_note}.", ""]
     L += ["## Per scenario", "", md_table(SCEN_HEAD, scenario_rows(results, ov)), ""]
+    L += ["## Time per frame (ms, median / p90, one thread, all scenarios pooled)", "",
+          md_table(["method", "frames"] + [c[:-3] for c in TIMING_STAGES], timing_rows(results)),
+          "", "Wall time measured by pdt_offline in one thread (cv::setNumThreads(1)); "
+          "haar is the synchronous cascade time (the nodelet runs it asynchronously).", ""]
     L += ["## Detail per method", ""]
     for v, o in ov.items():
         L += [f"### {plots.LABELS.get(v, v)} (`{v}`)", ""]
@@ -507,7 +532,14 @@ def main(argv=None) -> int:
     bar.close()
     ov = overall(results, opt)
     if opt.markdown_table:
+        ref = opt.reference_variant
+        print("All scenarios pooled:\n")
         print(md_table(RESULT_HEAD, result_rows(ov)))
+        print(f"\nPer scenario, {plots.LABELS.get(ref, ref)} detector:\n")
+        print(md_table(SCEN_HEAD, [row for row in scenario_rows(results, ov) if row[1] == ref]))
+        print("\nTime per frame, ms (median / p90), one thread, all scenarios pooled:\n")
+        print(md_table(["method", "frames"] + [c[:-3] for c in TIMING_STAGES],
+                       timing_rows(results)))
     if opt.out:
         opt.out.mkdir(parents=True, exist_ok=True)
         figs = {} if opt.no_plots else make_figures(results, ov, opt.out, opt)
