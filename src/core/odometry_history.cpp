@@ -1,10 +1,16 @@
 #include "pdt/core/odometry_history.h"
 
 #include <algorithm>
+#include <cmath>
 
 namespace pdt {
 
 bool OdometryHistory::add(double t, const Pose2D& pose) {
+  // A NaN pose would spread through the ego-motion into every track: drop it instead.
+  if (!std::isfinite(t) || !std::isfinite(pose.x) || !std::isfinite(pose.y) ||
+      !std::isfinite(pose.yaw)) {
+    return false;
+  }
   if (!poses_.empty() && t < poses_.back().t - params_.reset_backwards) poses_.clear();
   if (!poses_.empty() && t <= poses_.back().t) return false;
   poses_.push_back({t, pose});

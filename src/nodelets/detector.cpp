@@ -46,8 +46,12 @@ class DetectorNodelet : public nodelet::Nodelet {
       resolveModelPath(params.hog.model_path);
       detector_ = std::make_unique<PersonDetector>(params);
     } catch (const std::exception& e) {
-      NODELET_ERROR("%s; falling back to OpenCV's default HOG people detector", e.what());
+      // A missing model or cascade file must not keep the node from running: degrade to
+      // what needs no file (OpenCV's built-in HOG model, no Haar layer) and say so.
+      NODELET_ERROR("%s; falling back to OpenCV's default HOG people detector without the "
+                    "Haar layer", e.what());
       params.hog.model = HogModel::kOpenCvDefault;
+      params.use_haar = false;
       detector_ = std::make_unique<PersonDetector>(params);
     }
     pub_ = nh.advertise<DetectedPersonArray>("detections", 5);

@@ -70,7 +70,13 @@ class TrackerNodelet : public nodelet::Nodelet {
   void onOdom(const nav_msgs::OdometryConstPtr& msg) {
     std::lock_guard<std::mutex> lock(odom_mutex_);
     const auto& q = msg->pose.pose;
-    odom_.add(msg->header.stamp.toSec(), Pose2D{q.position.x, q.position.y, yawOf(q.orientation)});
+    const Pose2D pose{q.position.x, q.position.y, yawOf(q.orientation)};
+    if (!std::isfinite(pose.x) || !std::isfinite(pose.y) || !std::isfinite(pose.yaw)) {
+      NODELET_WARN_THROTTLE(5.0, "odometry on %s at %.3f has a non-finite pose; ignored",
+                            sub_odom_.getTopic().c_str(), msg->header.stamp.toSec());
+      return;
+    }
+    odom_.add(msg->header.stamp.toSec(), pose);
   }
 
   // Robot pose at `stamp`: tf, or the odometry history (interpolated, held for

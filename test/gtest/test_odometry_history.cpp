@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 #include "pdt/core/odometry_history.h"
 
@@ -39,6 +40,19 @@ TEST(OdometryHistory, DuplicatesIgnoredRestartClears) {
   EXPECT_TRUE(h.add(2.0, pdt::Pose2D{7.0, 0.0, 0.0}));   // bag restart
   EXPECT_EQ(h.size(), 1u);
   EXPECT_DOUBLE_EQ(h.at(2.0).pose.x, 7.0);
+}
+
+TEST(OdometryHistory, NonFinitePoseIsDroppedNotStored) {
+  pdt::OdometryHistory h;
+  ASSERT_TRUE(h.add(1.0, pdt::Pose2D{1.0, 0.0, 0.0}));
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_FALSE(h.add(1.5, pdt::Pose2D{nan, 0.0, 0.0}));
+  EXPECT_FALSE(h.add(1.6, pdt::Pose2D{0.0, 0.0, std::numeric_limits<double>::infinity()}));
+  EXPECT_FALSE(h.add(nan, pdt::Pose2D{0.0, 0.0, 0.0}));
+  ASSERT_TRUE(h.add(2.0, pdt::Pose2D{2.0, 0.0, 0.0}));
+  const pdt::OdometryInput o = h.at(1.5);
+  ASSERT_TRUE(o.valid);
+  EXPECT_NEAR(o.pose.x, 1.5, 1e-12);  // interpolated between the two good poses
 }
 
 TEST(OdometryHistory, KeepWindowDropsOldPoses) {
