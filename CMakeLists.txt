@@ -90,6 +90,7 @@ catkin_install_python(PROGRAMS
   scripts/pdt_evaluate
   scripts/pdt_generate
   scripts/train_hog_svm.py
+  scripts/tune_hog_threshold.py
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY scripts/pdt_eval scripts/pdt_hog scripts/pdt_synth
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}

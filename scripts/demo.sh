@@ -6,7 +6,7 @@
 # the summary table and the path of the report.
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/setup.sh"
-pdt_setup
+pdt_setup || exit 1
 out=$PDT_ROOT/out/demo
 bag=$out/demo_eval.bag
 mkdir -p "$out"

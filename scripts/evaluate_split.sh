@@ -7,7 +7,7 @@
 # Bags are generated when missing (deterministic per seed), runs are redone every time.
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/setup.sh"
-pdt_setup
+pdt_setup || exit 1
 out=${PDT_EVAL_OUT:-$PDT_ROOT/out/eval}
 stride=${PDT_BASELINE_STRIDE:-3}
 bags=$out/bags

@@ -29,14 +29,18 @@ install_apt_packages() {
   fi
   log "apt: installing ${#missing[@]} packages (first run: ~700 packages, a few minutes)"
   export DEBIAN_FRONTEND=noninteractive
-  apt-get update -qq
-  apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+  apt-get update -qq || return 1
+  apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null || {
+    echo "[pdt setup] apt-get install failed for: ${missing[*]}" >&2
+    return 1
+  }
 }
 
 install_python_packages() {
   # The venv sees Debian's rospy/rosbag/cv2/numpy; the numpy pin keeps pip from
   # replacing the numpy that Debian's cv2 was built against (docs: ros-on-debian.md).
-  [ -x "$PDT_VENV/bin/python" ] || /usr/bin/python3 -m venv --system-site-packages "$PDT_VENV"
+  [ -x "$PDT_VENV/bin/python" ] || /usr/bin/python3 -m venv --system-site-packages "$PDT_VENV" \
+    || return 1
   local stamp=$PDT_VENV/.pdt-requirements
   local want
   want=$(cat "$PDT_ROOT"/requirements/*.txt | sha256sum | cut -d' ' -f1)
@@ -46,9 +50,11 @@ install_python_packages() {
   fi
   log "pip: installing requirements into $PDT_VENV"
   "$PDT_VENV/bin/pip" install -q --disable-pip-version-check \
-    -c "$PDT_ROOT/requirements/constraints.txt" -r "$PDT_ROOT/requirements/requirements.txt"
-  "$PDT_VENV/bin/pip" install -q --disable-pip-version-check --no-deps \
-    -c "$PDT_ROOT/requirements/constraints.txt" -r "$PDT_ROOT/requirements/requirements-nodeps.txt"
+    -c "$PDT_ROOT/requirements/constraints.txt" -r "$PDT_ROOT/requirements/requirements.txt" \
+    && "$PDT_VENV/bin/pip" install -q --disable-pip-version-check --no-deps \
+      -c "$PDT_ROOT/requirements/constraints.txt" \
+      -r "$PDT_ROOT/requirements/requirements-nodeps.txt" \
+    || { echo "[pdt setup] pip install into $PDT_VENV failed" >&2; return 1; }
   echo "$want" >"$stamp"
 }
 
@@ -80,10 +86,12 @@ activate() {
   mkdir -p "$ROS_HOME" "$NUMBA_CACHE_DIR"
 }
 
+# Each step checks its own status: callers run this as `pdt_setup || exit 1`, and bash
+# ignores `set -e` inside a function called from such a list.
 pdt_setup() {
-  install_apt_packages
-  install_python_packages
-  build_workspace "$@"
+  install_apt_packages || return 1
+  install_python_packages || return 1
+  build_workspace "$@" || return 1
   activate
 }
 

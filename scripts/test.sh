@@ -5,6 +5,9 @@ set -uo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/setup.sh"
 PDT_WERROR=1 pdt_setup || exit 1
 cd "$PDT_ROOT" || exit 1
+# The rostests run their own master on this machine; a machine whose hostname does not
+# resolve (a container, a fresh chroot) must still reach it.
+export ROS_HOSTNAME=${ROS_HOSTNAME:-localhost}
 
 failed=()
 run() {
