@@ -36,6 +36,19 @@ install_apt_packages() {
   }
 }
 
+# ROS resolves "localhost" (roslaunch, rostest's master URI); a minimal root without
+# /etc/hosts cannot, so give it the standard entry when it is missing.
+ensure_localhost() {
+  getent hosts localhost >/dev/null && return 0
+  if [ "$(id -u)" -eq 0 ]; then
+    log "localhost does not resolve; adding '127.0.0.1 localhost' to /etc/hosts"
+    echo "127.0.0.1 localhost" >>/etc/hosts
+  else
+    echo "[pdt setup] localhost does not resolve; ROS needs it in /etc/hosts" >&2
+    return 1
+  fi
+}
+
 install_python_packages() {
   # The venv sees Debian's rospy/rosbag/cv2/numpy; the numpy pin keeps pip from
   # replacing the numpy that Debian's cv2 was built against (docs: ros-on-debian.md).
@@ -90,6 +103,7 @@ activate() {
 # ignores `set -e` inside a function called from such a list.
 pdt_setup() {
   install_apt_packages || return 1
+  ensure_localhost || return 1
   install_python_packages || return 1
   build_workspace "$@" || return 1
   activate

@@ -6,8 +6,8 @@ source "$(dirname "${BASH_SOURCE[0]}")/setup.sh"
 PDT_WERROR=1 pdt_setup || exit 1
 cd "$PDT_ROOT" || exit 1
 # The rostests run their own master on this machine; a machine whose hostname does not
-# resolve (a container, a fresh chroot) must still reach it.
-export ROS_HOSTNAME=${ROS_HOSTNAME:-localhost}
+# resolve (a container, a fresh chroot) must still reach it: use the loopback address.
+[ -n "${ROS_HOSTNAME:-}" ] || export ROS_IP=${ROS_IP:-127.0.0.1}
 
 failed=()
 run() {

@@ -159,8 +159,12 @@ def test_pdt_evaluate_end_to_end(bag, tmp_path, capsys):
     assert "integrated" in capsys.readouterr().out
     report.main(["--bag", str(bag), "--run", str(tmp_path / "runs" / "integrated"),
                  "--markdown-table", "--quiet"])
-    table = capsys.readouterr().out.strip().splitlines()
-    assert table[0].startswith("| method |") and table[2].startswith("| integrated |")
+    lines = capsys.readouterr().out.strip().splitlines()
+    assert lines[0] == "All scenarios pooled:"
+    pooled = lines[2:]
+    assert pooled[0].startswith("| method |") and pooled[2].startswith("| integrated |")
+    assert any(x.startswith("| scenario | method |") for x in lines)  # per-scenario table
+    assert any(x.startswith("| method | frames | segmentation |") for x in lines)  # timings
 
 
 def tracks_stamps(tmp_path):
