@@ -132,6 +132,10 @@ def overall(results: list[dict], opt) -> dict:
             errs = pd.concat([x["tracking"]["_matched"] for _, x in rs
                               if "_matched" in x["tracking"]], ignore_index=True)
             o["per_person_error"] = tracking.error_stats(errs["err"])
+            # motmetrics 1.4's OVERALL MOTP is NaN once one scenario has no match (0 x NaN
+            # weighting); pooled MOTP is by definition the mean matched distance.
+            if len(errs):
+                o["mot"]["motp"] = float(errs["err"].mean())
             h = tracking.hota({s: x["tracking"]["_hota_data"] for s, x in rs
                                if "_hota_data" in x["tracking"]})
             o["hota"] = h if h is not None else tracking.hota_available()
