@@ -12,13 +12,11 @@
 #include <utility>
 #include <vector>
 
+#include "../nodelets/tracker_msgs.h"
+
 namespace pdt {
 
 namespace {
-
-double yawOf(const geometry_msgs::Quaternion& q) {  // as tracker_msgs::yawOf
-  return std::atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z));
-}
 
 void insertByStamp(std::deque<sensor_msgs::ImageConstPtr>& q, sensor_msgs::ImageConstPtr m) {
   auto it = std::upper_bound(q.begin(), q.end(), m->header.stamp,
@@ -51,7 +49,7 @@ void BagInput::loadOdometry(OdometryHistory& history) {
     if (!odom) continue;
     const auto& p = odom->pose.pose;
     poses.emplace_back(odom->header.stamp.toSec(),
-                       Pose2D{p.position.x, p.position.y, yawOf(p.orientation)});
+                       Pose2D{p.position.x, p.position.y, tracker_msgs::yawOf(p.orientation)});
   }
   std::stable_sort(poses.begin(), poses.end(),
                    [](const auto& a, const auto& b) { return a.first < b.first; });
