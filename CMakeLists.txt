@@ -14,7 +14,7 @@ endif()
 
 set(PDT_CATKIN_DEPS
   roscpp roslib nodelet pluginlib cv_bridge image_transport message_filters sensor_msgs nav_msgs
-  geometry_msgs std_msgs visualization_msgs tf2 tf2_eigen tf2_ros tf2_geometry_msgs rosbag)
+  geometry_msgs std_msgs visualization_msgs tf2 tf2_eigen tf2_ros tf2_geometry_msgs rosbag diagnostic_msgs)
 find_package(catkin REQUIRED COMPONENTS ${PDT_CATKIN_DEPS} message_generation)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc objdetect)
 find_package(Eigen3 REQUIRED)
@@ -89,10 +89,11 @@ catkin_install_python(PROGRAMS
   scripts/pdt_contact_sheet
   scripts/pdt_evaluate
   scripts/pdt_generate
+  scripts/pdt_import_real
   scripts/train_hog_svm.py
   scripts/tune_hog_threshold.py
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
-install(DIRECTORY scripts/pdt_eval scripts/pdt_hog scripts/pdt_synth
+install(DIRECTORY scripts/pdt_eval scripts/pdt_hog scripts/pdt_real scripts/pdt_synth
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
   PATTERN __pycache__ EXCLUDE)
 

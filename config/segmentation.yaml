@@ -47,9 +47,40 @@ robust:
     min_width: 2.0
     min_height: 2.2
 floor:
-  # Estimate the floor by RANSAC (refining the mounting when one is known) (default true).
+  # Fit the floor in every depth image (a RANSAC plane on the lower 60 % of the rows) and
+  # fuse it with the mounting prior (tf, else camera.yaml) over time (default true). With
+  # false, the prior alone is the floor.
   estimate: true
-  # With a known mounting: max deviation of the refined floor normal, degrees (default 8),
-  # and of the camera height, metres (default 0.15); larger deviations keep the mounting.
-  prior_max_angle_deg: 8.0
-  prior_max_offset: 0.15
+  # Plausible floors: normal within max_tilt_deg of the camera's -y axis, degrees (default
+  # 40), camera min_camera_height..max_camera_height above it, metres (defaults 0.2, 2.5),
+  # supported by at least min_inliers sampled points (default 120).
+  max_tilt_deg: 40.0
+  min_camera_height: 0.2
+  max_camera_height: 2.5
+  min_inliers: 120
+  # A parallel plane at least lower_plane_min_drop below the best-supported one (m, default
+  # 0.15), with lower_plane_min_support of its support (fraction, default 0.25), is the floor
+  # instead: a table or couch seat can outnumber the floor but never lies below it.
+  lower_plane_min_drop: 0.15
+  lower_plane_min_support: 0.25
+  # The filtered camera height, pitch and roll (src/core/floor_tracker.cpp: a Kalman filter
+  # with a chi-square gate). When the prior and the fitted floor disagree beyond both noises,
+  # the fit wins and a throttled warning gives the difference.
+  tracking:
+    # Trust in the prior, 1 sigma: metres (default 0.05) and degrees (default 3).
+    prior_sigma_height: 0.05
+    prior_sigma_angle_deg: 3.0
+    # Noise of one frame's fit, 1 sigma: metres (default 0.02) and degrees (default 1.0).
+    fit_sigma_height: 0.02
+    fit_sigma_angle_deg: 1.0
+    # Random-walk drift of the true mounting: m/sqrt(s) (default 0.01), deg/sqrt(s) (0.5).
+    drift_height: 0.01
+    drift_angle_deg: 0.5
+    # Chi-square gate on the 3-dof innovation (default 11.34, i.e. 99 %).
+    gate_chi2: 11.34
+    # Consecutive gated-out fits that agree with each other and restart the estimate there
+    # (default 3).
+    reinit_after: 3
+    # Without a floor in view the last estimate is kept this long, then the prior, seconds
+    # (default 10).
+    hold_time: 10.0

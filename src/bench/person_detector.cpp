@@ -178,7 +178,7 @@ int main(int argc, char** argv) {
     std::vector<double> seg, filt, hog, haar, total, peer_hog, peer_hog_half, peer_haar;
     pdt::PersonDetectionResult res;
     for (int r = 0; r < runs; ++r) {
-      res = detector.detect(bgr, depth, pdt::CameraIntrinsics{}, std::nullopt, r);
+      res = detector.detect(bgr, depth, pdt::CameraIntrinsics{}, std::nullopt, r, r / 15.0);
       seg.push_back(res.timings.segmentation);
       filt.push_back(res.timings.filter);
       hog.push_back(res.timings.hog);

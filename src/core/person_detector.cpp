@@ -54,12 +54,6 @@ std::optional<float> upperBodyDepth(const cv::Mat& depth, const cv::Rect& r) {
 
 }  // namespace
 
-Eigen::Isometry3f mountingFromFloor(const FloorPlane& floor) {
-  const Eigen::Vector3f n = floor.normal.normalized();
-  // mountingTransform's "up" in the optical frame is (0, -cos t, -sin t).
-  return mountingTransform(floor.offset, std::atan2(-n.z(), -n.y()));
-}
-
 PersonWindow personWindow(const Blob& blob, const FloorEstimate& floor,
                           const CameraIntrinsics& k, const PersonDetectorParams& params) {
   const Eigen::Vector3f& c = blob.centroid;
@@ -86,7 +80,7 @@ PersonWindow personWindow(const Blob& blob, const FloorEstimate& floor,
 }
 
 PersonDetector::PersonDetector(const PersonDetectorParams& params, HaarDetectFn haar)
-    : params_(params), hog_(params.hog) {
+    : params_(params), hog_(params.hog), floor_tracker_(params.segmentation.floor_tracking) {
   if (params_.use_haar) {
     haar_ = haar ? std::make_unique<HaarFallback>(params_.haar, std::move(haar))
                  : std::make_unique<HaarFallback>(params_.haar);
@@ -179,16 +173,17 @@ std::vector<PersonDetection> PersonDetector::suppress(std::vector<PersonDetectio
 
 PersonDetectionResult PersonDetector::detect(
     const cv::Mat& bgr, const cv::Mat& depth, const CameraIntrinsics& k,
-    const std::optional<Eigen::Isometry3f>& T_base_camera, uint64_t frame_id) {
+    const std::optional<Eigen::Isometry3f>& T_base_camera, uint64_t frame_id, double stamp) {
   checkImages(bgr, depth);
   const auto t_start = Clock::now();
-  segmentDepth(depth, k, params_.segmentation, T_base_camera, seg_);
+  segmentDepth(depth, k, params_.segmentation, T_base_camera, floor_tracker_, stamp, seg_);
   const double t_seg = msSince(t_start);
   const auto t0 = Clock::now();
   BlobFilterResult blobs = filterBlobs(seg_, params_.filter);
   const double t_filter = msSince(t0);
   PersonDetectionResult out =
       classify(bgr, depth, k, T_base_camera, seg_.floor, std::move(blobs), frame_id);
+  out.floor_status = seg_.floor_status;
   out.timings.segmentation = t_seg;
   out.timings.filter = t_filter;
   out.timings.total = msSince(t_start);
@@ -205,9 +200,10 @@ PersonDetectionResult PersonDetector::classify(
   out.floor = floor;
   out.blobs = std::move(blobs);
   floor_ = floor;
-  T_base_camera_ = T_base_camera ? *T_base_camera
-                                 : (floor.valid() ? mountingFromFloor(floor.plane)
-                                                  : mountingTransform(0.0f, 0.0f));
+  // The floor, not the prior, decides height, pitch and roll: heights and ground points must
+  // agree with the floor the blobs were measured against.
+  T_base_camera_ = floor.valid() ? mountingOnFloor(T_base_camera, floor.plane)
+                                 : T_base_camera.value_or(mountingTransform(0.0f, 0.0f));
   const Eigen::Vector3f axis = T_base_camera_.linear().col(2);
   mount_ = CameraMount2D{T_base_camera_.translation().x(), T_base_camera_.translation().y(),
                          std::atan2(axis.y(), axis.x())};

@@ -99,39 +99,34 @@ std::optional<PlaneFit> fitPlaneRansac(const std::vector<Eigen::Vector3f>& pts,
   return PlaneFit{*refined, countInliers(pts, *refined, params)};
 }
 
-FloorEstimate estimateFloor(const cv::Mat& points, const FloorParams& params,
-                            const std::optional<FloorPlane>& mounting) {
-  FloorEstimate est;
-  if (mounting) {
-    est.source = FloorSource::kMounting;
-    est.plane = *mounting;
-  }
-  if (!params.estimate) return est;
+std::optional<PlaneFit> fitFloor(const cv::Mat& points, const FloorParams& params) {
   const int row_begin = static_cast<int>(points.rows * (1.0f - params.lower_fraction));
-  const std::vector<Eigen::Vector3f> pts = gridSamples(
+  std::vector<Eigen::Vector3f> pts = gridSamples(
       points, nullptr, std::max(0, row_begin), std::max(1, params.grid_step),
       params.max_candidate_depth);
-  PlaneAccept accept;
-  if (mounting) {
-    const float cos_max = std::cos(params.prior_max_angle_deg * kDegToRad);
-    accept = [cos_max, &params, &mounting](const FloorPlane& pl) {
-      return pl.normal.dot(mounting->normal) > cos_max &&
-             std::abs(pl.offset - mounting->offset) < params.prior_max_offset;
-    };
-  } else {
-    const float cos_max = std::cos(params.max_tilt_deg * kDegToRad);
-    accept = [cos_max, &params](const FloorPlane& pl) {
-      return -pl.normal.y() > cos_max && pl.offset > params.min_camera_height &&
-             pl.offset < params.max_camera_height;
-    };
-  }
-  const std::optional<PlaneFit> fit = fitPlaneRansac(pts, params.ransac, accept, 0x5eed);
-  if (fit && fit->inliers >= params.min_inliers) {
-    est.source = mounting ? FloorSource::kMountingRefined : FloorSource::kEstimated;
-    est.plane = fit->plane;
-    est.inliers = fit->inliers;
-  }
-  return est;
+  const float cos_max = std::cos(params.max_tilt_deg * kDegToRad);
+  const PlaneAccept plausible = [cos_max, &params](const FloorPlane& pl) {
+    return -pl.normal.y() > cos_max && pl.offset > params.min_camera_height &&
+           pl.offset < params.max_camera_height;
+  };
+  std::optional<PlaneFit> best = fitPlaneRansac(pts, params.ransac, plausible, 0x5eed);
+  if (!best || best->inliers < params.min_inliers) return std::nullopt;
+  const FloorPlane top = best->plane;
+  pts.erase(std::remove_if(pts.begin(), pts.end(),
+                           [&](const Eigen::Vector3f& p) {
+                             return top.height(p) > -0.5f * params.lower_plane_min_drop;
+                           }),
+            pts.end());  // keep only what lies clearly below the best plane
+  const float cos_parallel = std::cos(5.0f * kDegToRad);
+  const PlaneAccept below = [&](const FloorPlane& pl) {
+    return plausible(pl) && pl.normal.dot(top.normal) > cos_parallel &&
+           pl.offset > top.offset + params.lower_plane_min_drop;
+  };
+  const std::optional<PlaneFit> lower = fitPlaneRansac(pts, params.ransac, below, 0x10e7);
+  const int needed = std::max(params.min_inliers,
+                              static_cast<int>(params.lower_plane_min_support * best->inliers));
+  if (lower && lower->inliers >= needed) return lower;
+  return best;
 }
 
 int findWalls(const cv::Mat& points, const cv::Mat& candidates, const Eigen::Vector3f& up,

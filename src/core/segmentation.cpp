@@ -1,10 +1,10 @@
 // Robust (our) depth segmentation, and the steps both modes share.
 //
 // Robust mode, in order, on the stride-subsampled cloud:
-//  1. Floor: the mounting's plane, refined by a constrained RANSAC when it is given, else a
-//     RANSAC plane on the lower image rows whose normal is near camera -y and which lies
-//     0.2-2.5 m below the camera. Pixels within floor_margin + 2 sigma_z(d) of it are cut,
-//     which also detaches the feet of people from the floor.
+//  1. Floor: a RANSAC plane on the lower image rows whose normal is near camera -y and which
+//     lies 0.2-2.5 m below the camera (fitFloor), fused over time with the mounting prior by
+//     the FloorTracker. Pixels within floor_margin + 2 sigma_z(d) of it are cut, which also
+//     detaches the feet of people from the floor.
 //  2. Walls: up to four vertical RANSAC planes; only connected inlier pieces larger than
 //     any group of people (area / width / height limits in WallParams) are cut. A person
 //     touching a wall keeps everything more than ~3 cm + 2 sigma_z in front of it, i.e.
@@ -148,15 +148,24 @@ int compactLabels(cv::Mat& labels, int max_label, int min_pixels) {
 
 void segmentDepth(const cv::Mat& depth, const CameraIntrinsics& intrinsics,
                   const SegmentationParams& params,
-                  const std::optional<Eigen::Isometry3f>& T_base_camera, SegmentationResult& out) {
+                  const std::optional<Eigen::Isometry3f>& T_base_camera, FloorTracker& tracker,
+                  double stamp, SegmentationResult& out) {
   validate(depth, params);
   out.downsample = params.downsample;
   out.full_size = depth.size();
   out.intrinsics = intrinsics;
   buildPoints(depth, intrinsics, params.downsample, out.points);
-  std::optional<FloorPlane> mounting;
-  if (T_base_camera) mounting = floorFromMounting(*T_base_camera);
-  out.floor = estimateFloor(out.points, params.floor, mounting);
+  std::optional<FloorPlane> prior, fit;
+  if (T_base_camera) prior = floorFromMounting(*T_base_camera);
+  int inliers = 0;
+  if (params.floor.estimate) {
+    if (const auto f = fitFloor(out.points, params.floor)) {
+      fit = f->plane;
+      inliers = f->inliers;
+    }
+  }
+  out.floor_status = tracker.update(stamp, prior, fit);
+  out.floor = floorEstimateFrom(out.floor_status, inliers);
   out.floor_pixels = 0;
   out.wall_pixels = 0;
   if (params.mode == SegmentationMode::kPaper) {
@@ -164,6 +173,13 @@ void segmentDepth(const cv::Mat& depth, const CameraIntrinsics& intrinsics,
   } else {
     segmentRobust(params, out);
   }
+}
+
+void segmentDepth(const cv::Mat& depth, const CameraIntrinsics& intrinsics,
+                  const SegmentationParams& params,
+                  const std::optional<Eigen::Isometry3f>& T_base_camera, SegmentationResult& out) {
+  FloorTracker single_frame(params.floor_tracking);
+  segmentDepth(depth, intrinsics, params, T_base_camera, single_frame, 0.0, out);
 }
 
 void restoreSegmentation(const cv::Mat& depth, const cv::Mat& labels,

@@ -72,8 +72,22 @@ SegmentationParams loadSegmentationParams(const ParamReader& r) {
   r.get("robust/walls/min_width", p.robust.walls.min_width);
   r.get("robust/walls/min_height", p.robust.walls.min_height);
   r.get("floor/estimate", p.floor.estimate);
-  r.get("floor/prior_max_angle_deg", p.floor.prior_max_angle_deg);
-  r.get("floor/prior_max_offset", p.floor.prior_max_offset);
+  r.get("floor/max_tilt_deg", p.floor.max_tilt_deg);
+  r.get("floor/min_camera_height", p.floor.min_camera_height);
+  r.get("floor/max_camera_height", p.floor.max_camera_height);
+  r.get("floor/min_inliers", p.floor.min_inliers);
+  r.get("floor/lower_plane_min_drop", p.floor.lower_plane_min_drop);
+  r.get("floor/lower_plane_min_support", p.floor.lower_plane_min_support);
+  FloorTrackerParams& t = p.floor_tracking;
+  r.get("floor/tracking/prior_sigma_height", t.prior_sigma_height);
+  r.get("floor/tracking/prior_sigma_angle_deg", t.prior_sigma_angle_deg);
+  r.get("floor/tracking/fit_sigma_height", t.fit_sigma_height);
+  r.get("floor/tracking/fit_sigma_angle_deg", t.fit_sigma_angle_deg);
+  r.get("floor/tracking/drift_height", t.drift_height);
+  r.get("floor/tracking/drift_angle_deg", t.drift_angle_deg);
+  r.get("floor/tracking/gate_chi2", t.gate_chi2);
+  r.get("floor/tracking/reinit_after", t.reinit_after);
+  r.get("floor/tracking/hold_time", t.hold_time);
   return p;
 }
 
@@ -200,6 +214,40 @@ PersonDetectorParams loadPersonDetectorParams(const ParamReader& r) {
   r.get("lateral_noise_per_m", p.noise.lateral_per_m);
   r.get("body_noise", p.noise.body);
   return p;
+}
+
+namespace {
+
+YamlParams yamlFiles(const std::string& dir, std::initializer_list<const char*> names) {
+  std::vector<std::string> files;
+  for (const char* n : names) files.push_back(dir + "/" + n);
+  return YamlParams(files);
+}
+
+}  // namespace
+
+DepthRange loadDepthRange(const ParamReader& r) {
+  DepthRange d;
+  r.get("min_depth", d.min_depth);
+  r.get("max_depth", d.max_depth);
+  return d;
+}
+
+PipelineConfig loadPipelineConfig(const std::string& dir) {
+  PipelineConfig c;
+  c.config_dir = dir;
+  c.camera = loadCameraConfig(yamlFiles(dir, {"camera.yaml"}));
+  c.depth_range = loadDepthRange(yamlFiles(dir, {"depth_metric.yaml"}));
+  c.detector = loadPersonDetectorParams(yamlFiles(dir, {"camera.yaml", "person_detector.yaml"}));
+  c.detector.segmentation =
+      loadSegmentationParams(yamlFiles(dir, {"camera.yaml", "segmentation.yaml"}));
+  c.detector.filter = loadBlobFilterParams(yamlFiles(dir, {"camera.yaml", "blob_filter.yaml"}));
+  const YamlParams tracker = yamlFiles(dir, {"tracker.yaml"});
+  c.tracker = loadTrackerParams(tracker);
+  c.node = loadTrackerNodeOptions(tracker);
+  std::string& model = c.detector.hog.model_path;
+  if (!model.empty() && model.front() != '/') model = dir + "/../" + model;
+  return c;
 }
 
 }  // namespace pdt

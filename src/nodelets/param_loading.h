@@ -8,6 +8,7 @@
 #include "param_reader.h"
 #include "pdt/core/blob_filter.h"
 #include "pdt/core/camera.h"
+#include "pdt/core/depth_image.h"
 #include "pdt/core/person_detector.h"
 #include "pdt/core/segmentation.h"
 #include "pdt/core/tracker.h"
@@ -46,5 +47,23 @@ TrackerNodeOptions loadTrackerNodeOptions(const ParamReader& params);
 // keep their defaults: they come from their own files (loadSegmentationParams, ...).
 // hog/model_path is returned as written (the caller resolves a relative path).
 PersonDetectorParams loadPersonDetectorParams(const ParamReader& params);
+
+// config/depth_metric.yaml
+DepthRange loadDepthRange(const ParamReader& params);
+
+// Every stage's parameters from a config folder, each from the files launch/pdt.launch loads
+// into that stage's namespace: what the offline runner and the tests run.
+struct PipelineConfig {
+  std::string config_dir;
+  CameraConfig camera;
+  DepthRange depth_range;
+  PersonDetectorParams detector;
+  TrackerParams tracker;
+  TrackerNodeOptions node;
+};
+
+// Throws std::runtime_error / std::invalid_argument naming the file or key on bad config.
+// A relative hog/model_path is resolved against the package (config_dir/..).
+PipelineConfig loadPipelineConfig(const std::string& config_dir);
 
 }  // namespace pdt

@@ -18,12 +18,6 @@ double msSince(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
 }
 
-YamlParams yaml(const std::string& dir, std::initializer_list<const char*> names) {
-  std::vector<std::string> files;
-  for (const char* n : names) files.push_back(dir + "/" + n);
-  return YamlParams(files);
-}
-
 }  // namespace
 
 std::optional<Variant> variantFromString(const std::string& s) {
@@ -41,25 +35,6 @@ const char* variantName(Variant v) {
     case Variant::kHaar: return "haar";
     default: return "hog_full";
   }
-}
-
-PipelineConfig loadPipelineConfig(const std::string& dir) {
-  PipelineConfig c;
-  c.config_dir = dir;
-  // Each stage reads its own files, as launch/pdt.launch loads them into its namespace.
-  c.camera = loadCameraConfig(yaml(dir, {"camera.yaml"}));
-  const YamlParams depth = yaml(dir, {"depth_metric.yaml"});
-  depth.get("min_depth", c.depth_range.min_depth);
-  depth.get("max_depth", c.depth_range.max_depth);
-  c.detector = loadPersonDetectorParams(yaml(dir, {"camera.yaml", "person_detector.yaml"}));
-  c.detector.segmentation = loadSegmentationParams(yaml(dir, {"camera.yaml", "segmentation.yaml"}));
-  c.detector.filter = loadBlobFilterParams(yaml(dir, {"camera.yaml", "blob_filter.yaml"}));
-  const YamlParams tracker = yaml(dir, {"tracker.yaml"});
-  c.tracker = loadTrackerParams(tracker);
-  c.node = loadTrackerNodeOptions(tracker);
-  std::string& model = c.detector.hog.model_path;
-  if (!model.empty() && model.front() != '/') model = dir + "/../" + model;
-  return c;
 }
 
 Pipeline::Pipeline(const PipelineConfig& config, Variant variant, const BagInput& input)
@@ -175,7 +150,7 @@ std::optional<FrameOutput> Pipeline::process(const RgbdFrame& frame, const Odome
   out.detections.header.frame_id = config_.node.base_frame;
   out.detections.camera_frame_id = dm.header.frame_id;
   if (detector_) {
-    const PersonDetectionResult res = detector_->detect(bgr_, depth_m_, k, mount, index);
+    const PersonDetectionResult res = detector_->detect(bgr_, depth_m_, k, mount, index, dm.header.stamp.toSec());
     rec.n_blobs = static_cast<int>(res.blobs.accepted.size() + res.blobs.rejected.size());
     rec.n_accepted = static_cast<int>(res.blobs.accepted.size());
     rec.haar_requested = res.haar_requested;

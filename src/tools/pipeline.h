@@ -23,20 +23,6 @@ enum class Variant { kIntegrated, kSegHog, kHaar, kHogFull };
 std::optional<Variant> variantFromString(const std::string& s);
 const char* variantName(Variant v);
 
-// Every stage's parameters, from the same YAML files the nodelets load (config/*.yaml).
-struct PipelineConfig {
-  std::string config_dir;
-  CameraConfig camera;
-  DepthRange depth_range;
-  PersonDetectorParams detector;
-  TrackerParams tracker;
-  TrackerNodeOptions node;
-};
-
-// Throws std::runtime_error / std::invalid_argument naming the file or key on bad config.
-// A relative hog/model_path is resolved against the package (config_dir/..).
-PipelineConfig loadPipelineConfig(const std::string& config_dir);
-
 struct FrameOutput {
   FrameRecord record;
   DetectedPersonArray detections;

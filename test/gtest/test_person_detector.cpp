@@ -45,7 +45,8 @@ class RealFrames : public ::testing::Test {
     return pdt_test::loadPcdFrame(pdt_test::sharedDataDir() + "/real/" + name, frame_);
   }
   pdt::PersonDetectionResult run(pdt::PersonDetector& det, uint64_t frame = 1) {
-    auto res = det.detect(frame_.bgr, frame_.depth, pdt::CameraIntrinsics{}, std::nullopt, frame);
+    auto res = det.detect(frame_.bgr, frame_.depth, pdt::CameraIntrinsics{}, std::nullopt, frame,
+                          frame / 15.0);
     for (size_t i = 0; i < res.blobs.accepted.size(); ++i) {
       const auto& c = res.blobs.accepted[i].centroid;
       std::printf("blob %zu at (%.2f %.2f %.2f): HOG %.2f\n", i, c.x(), c.y(), c.z(),
@@ -108,7 +109,7 @@ TEST_F(RealFrames, GroundPointsOnTheFloorAndCovariancesSet) {
   pdt::PersonDetector det(offlineParams());
   const auto res = run(det);
   ASSERT_TRUE(res.floor.valid());
-  const Eigen::Isometry3f T = pdt::mountingFromFloor(res.floor.plane);
+  const Eigen::Isometry3f T = pdt::mountingOnFloor(std::nullopt, res.floor.plane);
   for (const auto& d : res.persons) {
     // base_link x is forward: about the optical depth for people seen nearly head-on.
     EXPECT_NEAR(d.position_base.x(), d.position_camera.z(), 0.3f);
@@ -117,7 +118,7 @@ TEST_F(RealFrames, GroundPointsOnTheFloorAndCovariancesSet) {
     EXPECT_GT(d.covariance(1, 1), 0.0);
     EXPECT_GT(d.covariance(2, 2), 9999.0);
   }
-  // mountingFromFloor inverts floorFromMounting.
+  // mountingOnFloor inverts floorFromMounting.
   const pdt::FloorPlane back = pdt::floorFromMounting(T);
   EXPECT_GT(back.normal.dot(res.floor.plane.normal), 0.999f);
   EXPECT_NEAR(back.offset, res.floor.plane.offset, 1e-4f);
@@ -126,9 +127,9 @@ TEST_F(RealFrames, GroundPointsOnTheFloorAndCovariancesSet) {
 TEST(PersonDetector, RejectsUnregisteredImages) {
   pdt::PersonDetector det(offlineParams());
   const cv::Mat depth(480, 640, CV_32FC1, cv::Scalar(2.0f));
-  EXPECT_THROW(det.detect(cv::Mat(240, 320, CV_8UC3), depth, {}, std::nullopt, 1),
+  EXPECT_THROW(det.detect(cv::Mat(240, 320, CV_8UC3), depth, {}, std::nullopt, 1, 0.0),
                std::invalid_argument);
-  EXPECT_THROW(det.detect(cv::Mat(480, 640, CV_8UC1), depth, {}, std::nullopt, 1),
+  EXPECT_THROW(det.detect(cv::Mat(480, 640, CV_8UC1), depth, {}, std::nullopt, 1, 0.0),
                std::invalid_argument);
 }
 

@@ -77,6 +77,7 @@ struct PersonDetectionResult {
   BlobFilterResult blobs;
   std::vector<HogHit> hog;         // per accepted blob (score -inf if no window fitted)
   FloorEstimate floor;
+  FloorTrackStatus floor_status;   // detect() only: how the floor was obtained
   bool haar_requested = false;     // a fallback request was submitted for this frame
   std::optional<uint64_t> haar_frame;  // frame of the Haar result used, if any
   DetectorTimings timings;
@@ -89,13 +90,15 @@ class PersonDetector {
   explicit PersonDetector(const PersonDetectorParams& params, HaarDetectFn haar = {});
 
   // `bgr` CV_8UC3 registered to `depth` (CV_32FC1 metres, NaN invalid). `T_base_camera`:
-  // the camera mounting (base_link <- optical); without it the floor estimate defines
-  // base_link (camera straight above the origin, no yaw). `frame_id` must increase.
+  // the mounting prior (base_link <- optical) for the floor tracker; the reported base_link
+  // positions use its x, y and yaw with the tracked floor's height, pitch and roll (without
+  // a prior: camera straight above the origin, no yaw). `frame_id` must increase; `stamp`
+  // (seconds) paces the floor tracker, whose state carries over between calls.
   // Throws std::invalid_argument on mismatched image sizes or types.
   PersonDetectionResult detect(const cv::Mat& bgr, const cv::Mat& depth,
                                const CameraIntrinsics& intrinsics,
                                const std::optional<Eigen::Isometry3f>& T_base_camera,
-                               uint64_t frame_id);
+                               uint64_t frame_id, double stamp);
 
   // The classifier layers alone (HOG, Haar fallback, NMS) on blobs that a blob filter has
   // already produced for this frame with `floor`: the nodelet graph's detector stage, where
@@ -127,6 +130,7 @@ class PersonDetector {
   HogClassifier hog_;
   std::unique_ptr<HaarFallback> haar_;
   SegmentationResult seg_;  // buffers reused across frames
+  FloorTracker floor_tracker_;
   Eigen::Isometry3f T_base_camera_ = Eigen::Isometry3f::Identity();  // of the current frame
   FloorEstimate floor_;  // of the current frame
   cv::Mat appearance_mask_;  // full-size buffer; only each torso's region is written
@@ -137,8 +141,5 @@ class PersonDetector {
 PersonWindow personWindow(const Blob& blob, const FloorEstimate& floor,
                           const CameraIntrinsics& k, const PersonDetectorParams& params);
 
-// base_link <- optical implied by a floor estimate: camera `offset` above the origin,
-// pitched as the floor normal says, no roll or yaw.
-Eigen::Isometry3f mountingFromFloor(const FloorPlane& floor);
 
 }  // namespace pdt

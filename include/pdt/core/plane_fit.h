@@ -42,6 +42,9 @@ std::optional<PlaneFit> fitPlaneRansac(const std::vector<Eigen::Vector3f>& pts,
                                        const PlaneRansacParams& params, const PlaneAccept& accept,
                                        uint32_t seed);
 
+// kMounting: the prior (tf / configured mounting), no floor seen; kEstimated: from the depth
+// image (no prior, or the prior disagreed); kMountingRefined: fitted and consistent with the
+// prior.
 enum class FloorSource { kNone, kMounting, kEstimated, kMountingRefined };
 
 struct FloorEstimate {
@@ -52,22 +55,27 @@ struct FloorEstimate {
 };
 
 struct FloorParams {
-  bool estimate = true;              // RANSAC the floor (refining the mounting when given)
+  bool estimate = true;              // fit the floor in every frame (FloorTracker fuses it)
   float lower_fraction = 0.6f;       // only the lowest fraction of rows are floor candidates
   float max_candidate_depth = 6.0f;  // m; farther floor points are too noisy to help
-  float max_tilt_deg = 40.0f;        // no mounting: max angle of the floor normal to camera -y
-  float min_camera_height = 0.2f;    // m; no mounting: plausible camera heights
+  float max_tilt_deg = 40.0f;        // max angle of the floor normal to camera -y
+  float min_camera_height = 0.2f;    // m; plausible camera heights
   float max_camera_height = 2.5f;    // m
-  float prior_max_angle_deg = 8.0f;  // mounting given: max deviation of the refined normal
-  float prior_max_offset = 0.15f;    // m; mounting given: max deviation of the camera height
   int min_inliers = 120;             // RANSAC support needed to trust an estimate
   int grid_step = 4;                 // working-resolution pixels between candidate samples
+  // A parallel plane at least this far below the best one (m, default 0.15), with at least
+  // this fraction of its support (default 0.25), is the floor instead.
+  float lower_plane_min_drop = 0.15f;
+  float lower_plane_min_support = 0.25f;
   PlaneRansacParams ransac;
 };
 
+// The floor from the depth image alone: the best-supported plane among the lower rows whose
+// normal is within max_tilt_deg of camera -y, lying min/max_camera_height below the camera.
+// A second, parallel plane farther below with a fair share of that support wins: a table
+// top or couch seat can hold more points than the floor it stands on, never lie below it.
 // `points`: CV_32FC3 optical-frame points (NaN = invalid) at the working resolution.
-FloorEstimate estimateFloor(const cv::Mat& points, const FloorParams& params,
-                            const std::optional<FloorPlane>& mounting);
+std::optional<PlaneFit> fitFloor(const cv::Mat& points, const FloorParams& params);
 
 struct WallParams {
   bool enabled = true;

@@ -12,6 +12,7 @@
 #include <optional>
 
 #include "pdt/core/camera.h"
+#include "pdt/core/floor_tracker.h"
 #include "pdt/core/plane_fit.h"
 
 namespace pdt {
@@ -45,6 +46,7 @@ struct SegmentationParams {
   PaperSegmentationParams paper;
   RobustSegmentationParams robust;
   FloorParams floor;
+  FloorTrackerParams floor_tracking;
 };
 
 struct SegmentationResult {
@@ -55,14 +57,22 @@ struct SegmentationResult {
   cv::Size full_size;   // size of the input depth image
   CameraIntrinsics intrinsics;  // of the full-resolution image
   FloorEstimate floor;  // estimated or from the mounting; kNone if neither
+  FloorTrackStatus floor_status;  // how `floor` came about (FloorTracker)
   int floor_pixels = 0; // working pixels removed as floor (robust mode)
   int wall_pixels = 0;  // working pixels removed as wall (robust mode)
 };
 
 // `depth`: CV_32FC1 metres, NaN (or <= 0) invalid, as toMetricDepth produces.
-// `T_base_camera`: optional mounting (see floorFromMounting); used as the floor, refined by
-// RANSAC when params.floor.estimate. `out` buffers are reused across calls.
+// `T_base_camera`: optional mounting (see floorFromMounting), the floor tracker's prior; the
+// floor fitted in this image (params.floor.estimate) is fused with it by `tracker`, whose
+// state carries over between frames (`stamp`, seconds). `out` buffers are reused.
 // Throws std::invalid_argument on an empty or non-CV_32FC1 image or bad parameters.
+void segmentDepth(const cv::Mat& depth, const CameraIntrinsics& intrinsics,
+                  const SegmentationParams& params,
+                  const std::optional<Eigen::Isometry3f>& T_base_camera, FloorTracker& tracker,
+                  double stamp, SegmentationResult& out);
+
+// A single frame with no history: as above with a fresh tracker.
 void segmentDepth(const cv::Mat& depth, const CameraIntrinsics& intrinsics,
                   const SegmentationParams& params,
                   const std::optional<Eigen::Isometry3f>& T_base_camera, SegmentationResult& out);
