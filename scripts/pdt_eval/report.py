@@ -23,7 +23,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from . import VARIANTS, detection, plots, tracking
+from . import VARIANTS, camera, detection, plots, tracking
 from . import gt as gtmod
 from .runner import Run, RunFormatError, read_run
 
@@ -90,12 +90,21 @@ def evaluate_job(job: Job, opt, progress=None) -> dict:
     tol = int(opt.stamp_tol_ms * 1e6)
     res = dict(scenario=job.scenario, bag=str(job.bag), persons_gt=pgt is not None,
                isr_gt=isr is not None, variants={}, _pgt=pgt, _isr=isr, _runs={})
+    # Real frames (scripts/pdt_real): per-person GT in the camera frame, world pose unknown
+    # (NaN): score in the camera frame only; the world-frame protocols need the pose.
+    no_pose = camera.world_pose_unknown(pgt)
+    cgt = camera.read_camera_gt(job.bag, opt.persons_topic) if (
+        pgt is not None and (no_pose or getattr(opt, "camera_frame", False))) else None
+    res["world_pose_unknown"] = no_pose
     for run in job.runs:
         v = dict(run=str(run.path), missing_files=run.missing, timing_ms=timing_summary(run))
-        if pgt is not None:
+        if cgt is not None:
+            v["camera"] = camera.evaluate(run, cgt, opt.match_dist, opt.min_visible, tol)
+        if pgt is not None and not no_pose:
             v["detection"] = detection.evaluate(run, pgt, opt.match_dist, opt.iou,
                                                 opt.min_visible, tol)
-        v["tracking"] = tracking.evaluate(run, pgt, isr, tuple(opt.track_states), opt.mot_dist,
+        v["tracking"] = tracking.evaluate(run, None if no_pose else pgt, isr,
+                                          tuple(opt.track_states), opt.mot_dist,
                                           opt.min_visible, tol)
         name = run.variant
         while name in res["variants"]:
@@ -117,6 +126,9 @@ def overall(results: list[dict], opt) -> dict:
         dets = [x["detection"] for _, x in rs if "detection" in x]
         if dets:
             o["detection"] = detection.combine(dets)
+        cams = [x["camera"] for _, x in rs if "camera" in x]
+        if cams:
+            o["camera"] = camera.combine(cams)
         series = [x["tracking"]["_single_series"] for _, x in rs
                   if "_single_series" in x["tracking"]]
         if series:
@@ -167,6 +179,8 @@ def make_figures(results: list[dict], ov: dict, outdir: Path, opt) -> dict:
             next(iter(r["_runs"]))
         run = r["_runs"][ref]
         pgt, isr = r["_pgt"], r["_isr"]
+        if r.get("world_pose_unknown"):
+            pgt = None  # NaN poses: no world-frame trajectories
         poses = pgt.frames if pgt is not None else \
             (isr[isr["found_robot"]][["stamp_ns", "robot_x", "robot_y", "robot_yaw"]]
              if isr is not None else None)
@@ -341,6 +355,30 @@ def timing_rows(results) -> list[list[str]]:
     return rows
 
 
+CAMERA_HEAD = ["scenario", "method", "frames", "persons", "TP", "FP", "FN", "precision",
+               "recall", "FP/frame", "FP/frame (no person)"]
+
+
+def camera_rows(results: list[dict], ov: dict) -> list[list[str]]:
+    """Per scenario and pooled, the camera-frame per-person numbers (pdt_eval/camera.py)."""
+    rows = []
+    for r in results:
+        for v, x in r["variants"].items():
+            c = x.get("camera")
+            if c:
+                rows.append(_camera_cells(r["scenario"], v, c))
+    for v, o in ov.items():
+        if o.get("camera") and len(o.get("scenarios", [])) > 1:
+            rows.append(_camera_cells("all", v, o["camera"]))
+    return rows
+
+
+def _camera_cells(scenario, v, c) -> list[str]:
+    return [scenario, plots.LABELS.get(v, v), f3(c["frames"]), f3(c["persons"]), f3(c["TP"]),
+            f3(c["FP"]), f3(c["FN"]), f3(c["precision"]), f3(c["recall"]),
+            f3(c["fp_per_frame"]), f3(c["fp_per_frame_no_person"])]
+
+
 def report_md(results, ov, figs, opt, skipped) -> str:
     L = ["# pdt evaluation report", ""]
     L += [f"Scenarios: {len(results)}; methods: {', '.join(ov)}. Match radius "
@@ -367,6 +405,12 @@ def report_md(results, ov, figs, opt, skipped) -> str:
     if hota_note:
         L += [f"HOTA not available: {hota_note}.", ""]
     L += ["## Per scenario", "", md_table(SCEN_HEAD, scenario_rows(results, ov)), ""]
+    cam = camera_rows(results, ov)
+    if cam:
+        L += ["## Per person, camera frame", "", md_table(CAMERA_HEAD, cam), "",
+              "One-to-one (Hungarian) matching of detections' cam_x/y/z to GT centroid_camera "
+              f"within {opt.match_dist} m (pdt_eval/camera.py); used for bags whose GT has no "
+              "world pose (real frames), where the world-frame columns above are empty.", ""]
     L += ["## Time per frame (ms, median / p90, one thread, all scenarios pooled)", "",
           md_table(["method", "frames"] + [c[:-3] for c in TIMING_STAGES], timing_rows(results)),
           "", "Wall time measured by pdt_offline in one thread (cv::setNumThreads(1)); "
@@ -491,6 +535,9 @@ def parser() -> argparse.ArgumentParser:
                    help="bbox IoU threshold of the second per-instance view (default 0.5)")
     m.add_argument("--min-visible", type=float, default=detection.MIN_VIS,
                    help="visible_fraction from which a GT person is required (default 0.1)")
+    m.add_argument("--camera-frame", action="store_true",
+                   help="also score per person in the camera frame (centroid_camera) on bags "
+                   "with a world pose (always done on bags without one)")
     m.add_argument("--mot-dist", type=float, default=tracking.MOT_DIST,
                    help="tracking match gate, m (default 1.0)")
     m.add_argument("--track-states", default="confirmed", type=lambda s: s.split(","),
@@ -556,5 +603,8 @@ def main(argv=None) -> int:
                                                          default=_json_default))
         if not opt.markdown_table:
             print(text_table(RESULT_HEAD, result_rows(ov)))
+            cam = camera_rows(results, ov)
+            if cam:
+                print("\nPer person, camera frame:\n" + text_table(CAMERA_HEAD, cam))
             print(f"\nreport: {opt.out / 'report.md'}  summary: {opt.out / 'summary.json'}")
     return 0

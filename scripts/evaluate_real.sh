@@ -1,0 +1,50 @@
+#!/usr/bin/env bash
+# Real frames as a validation set (issue 8): import the real data into ISR-layout bags
+# (cached), run the shipped pipeline (pdt_offline, config/*.yaml, no overrides) on every
+# bag, score per person in the camera frame and print + write out/real/results_table.md.
+#
+#   bash scripts/evaluate_real.sh [--config-dir DIR] [--variant V] [--out DIR] [--force]
+#
+# --config-dir is passed through to pdt_offline (default: its shipped config/).
+# Needs the built workspace (.ws/devel/lib/pdt/pdt_offline; scripts/test.sh or demo.sh).
+set -euo pipefail
+ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+OUT=$ROOT/out/real
+VARIANT=integrated
+CONFIG_ARGS=()
+FORCE=()
+while [ $# -gt 0 ]; do
+  case $1 in
+    --config-dir) CONFIG_ARGS=(--config-dir "$2"); shift 2 ;;
+    --variant) VARIANT=$2; shift 2 ;;
+    --out) OUT=$2; shift 2 ;;
+    --force) FORCE=(--force); shift ;;
+    -h|--help) sed -n 2,9p "$0"; exit 0 ;;
+    *) echo "evaluate_real.sh: unknown argument $1" >&2; exit 1 ;;
+  esac
+done
+PY=$ROOT/.venv/bin/python
+RUNNER=$ROOT/.ws/devel/lib/pdt/pdt_offline
+[ -x "$RUNNER" ] || { echo "evaluate_real.sh: $RUNNER not built (run scripts/test.sh)" >&2; exit 1; }
+if [ -f "$ROOT/.ws/devel/setup.bash" ]; then
+  set +u
+  # shellcheck disable=SC1091
+  source "$ROOT/.ws/devel/setup.bash"
+  set -u
+fi
+
+"$PY" "$ROOT/scripts/pdt_import_real" --out "$OUT" "${FORCE[@]}"
+RUNS=$OUT/runs/$VARIANT
+mkdir -p "$RUNS"
+n=0
+for bag in "$OUT"/*.bag; do
+  stem=$(basename "$bag" .bag)
+  "$RUNNER" "$bag" --out "$RUNS/$stem" --variant "$VARIANT" "${CONFIG_ARGS[@]}" --quiet
+  n=$((n + 1))
+  printf '\rpdt_offline: %d bags' "$n" >&2
+done
+echo >&2
+cd "$ROOT/scripts"
+"$PY" -m pdt_real.table --bags "$OUT" --runs "$RUNS" --variant "$VARIANT" \
+  --out "$OUT/results_table.md"
+echo "written: $OUT/results_table.md"
