@@ -34,6 +34,33 @@ haar:
   max_region_side: 200
   # Smallest window tried in the (downscaled) region, pixels (default 24).
   min_size: 24
+# Depth head-and-shoulders profile (src/core/head_shoulders.cpp) for a close person whose
+# legs are below the image, where no whole-body HOG window fits; needs no floor. It looks at
+# every blob HOG did not confirm whose bottom leaves the image and whose top does not.
+# Limits are adult human measurements (head breadth 0.14-0.17 m, 0.2 m with hair; shoulder
+# breadth 0.40-0.50 m), not fitted to data.
+head_shoulders:
+  # (default true)
+  enabled: true
+  # Nearest-to-farthest range it applies to, metres (default 1.6; farther people are HOG's).
+  max_depth: 1.6
+  # Bands below the blob's top, metres: head 0..head_band (default 0.20), shoulders
+  # shoulder_begin..shoulder_end (defaults 0.28, 0.45).
+  head_band: 0.20
+  shoulder_begin: 0.28
+  shoulder_end: 0.45
+  # Width limits, metres: head (defaults 0.10, 0.28), shoulders (defaults 0.30, 0.80).
+  min_head_width: 0.10
+  max_head_width: 0.28
+  min_shoulder_width: 0.30
+  max_shoulder_width: 0.80
+  # Shoulder width / head width at least (default 1.5), and the head's centre at most this
+  # far across from the shoulders' centre, metres (default 0.12).
+  min_ratio: 1.5
+  max_head_offset: 0.12
+  # With a floor known, the head's top at least this high, metres (default 1.0: a seated
+  # adult's is 1.1-1.3 m; chair backrests and couch backs are lower).
+  min_top_height: 1.0
 # Run the Haar fallback layer (default true).
 use_haar: true
 # Report accepted blobs no classifier confirmed, as depth-only detections (default false).

@@ -58,11 +58,12 @@ floor:
   min_camera_height: 0.2
   max_camera_height: 2.5
   min_inliers: 120
-  # A parallel plane at least lower_plane_min_drop below the best-supported one (m, default
-  # 0.15), with lower_plane_min_support of its support (fraction, default 0.25), is the floor
-  # instead: a table or couch seat can outnumber the floor but never lies below it.
-  lower_plane_min_drop: 0.15
-  lower_plane_min_support: 0.25
+  # Nothing solid lies below a floor: a fit with more sampled points beneath it than this
+  # fraction of its inliers is a table top, a seat or a slant across objects, and is
+  # dropped (default 0.1). RANSAC hypotheses per frame (default 300; implausible ones cost
+  # nothing, and the floor can be a small share of the lower image).
+  max_below_fraction: 0.1
+  ransac_iterations: 300
   # The filtered camera height, pitch and roll (src/core/floor_tracker.cpp: a Kalman filter
   # with a chi-square gate). When the prior and the fitted floor disagree beyond both noises,
   # the fit wins and a throttled warning gives the difference.

@@ -154,6 +154,27 @@ void PersonDetector::haarLayer(const cv::Mat& bgr, const cv::Mat& depth,
   }
 }
 
+void PersonDetector::headShouldersLayer(const cv::Mat& depth, const CameraIntrinsics& k,
+                                        std::vector<PersonDetection>& found,
+                                        const PersonDetectionResult& out) const {
+  const HeadShouldersParams& p = params_.head_shoulders;
+  if (!p.enabled) return;
+  const auto look = [&](const Blob& b, int index) {
+    const HeadShouldersResult hs = headShoulders(depth, k, out.floor, b, p);
+    if (hs.person) {
+      found.push_back(
+          makeDetection(DetectorLayer::kHeadShoulders, hs.ratio, b.centroid, b.bbox, index));
+    }
+  };
+  for (size_t i = 0; i < out.blobs.accepted.size(); ++i) {
+    if (!out.hog[i].person) look(out.blobs.accepted[i], static_cast<int>(i));
+  }
+  // A close upper body breaks the filter's whole-body limits (too short, top unknown).
+  for (const RejectedBlob& r : out.blobs.rejected) {
+    if (r.reason != BlobRejection::kTooFar) look(r.blob, -1);
+  }
+}
+
 std::vector<PersonDetection> PersonDetector::suppress(std::vector<PersonDetection> found) const {
   // Classifier layers before depth-only ones, then by confidence; a detection closer than
   // nms_ground_distance on the floor to a kept one is the same person.
@@ -224,6 +245,7 @@ PersonDetectionResult PersonDetector::classify(
   t0 = Clock::now();
   if (haar_) haarLayer(bgr, depth, k, frame_id, found, out);
   out.timings.haar = msSince(t0);
+  headShouldersLayer(depth, k, found, out);
 
   if (params_.emit_depth_only) {
     for (size_t i = 0; i < out.blobs.accepted.size(); ++i) {

@@ -45,11 +45,21 @@ std::optional<FloorPlane> refit(const std::vector<Eigen::Vector3f>& pts, const F
   return orientTowardsCamera(es.eigenvectors().col(0).cast<float>(), mean.cast<float>());
 }
 
-int countInliers(const std::vector<Eigen::Vector3f>& pts, const FloorPlane& pl,
-                 const PlaneRansacParams& rp) {
-  int n = 0;
-  for (const auto& p : pts) n += planeInlier(pl, p, rp) ? 1 : 0;
-  return n;
+struct PlaneScore {
+  int inliers = 0;
+  int beyond = 0;
+  float value(const PlaneRansacParams& rp) const { return inliers - rp.below_weight * beyond; }
+};
+
+PlaneScore scorePlane(const std::vector<Eigen::Vector3f>& pts, const FloorPlane& pl,
+                      const PlaneRansacParams& rp) {
+  PlaneScore s;
+  for (const auto& p : pts) {
+    const float h = pl.height(p), band = rp.inlier_base + rp.inlier_sigmas * depthSigma(p.z());
+    s.inliers += std::abs(h) < band;
+    s.beyond += h <= -band;
+  }
+  return s;
 }
 
 std::vector<Eigen::Vector3f> gridSamples(const cv::Mat& points, const cv::Mat* mask,
@@ -80,14 +90,14 @@ std::optional<PlaneFit> fitPlaneRansac(const std::vector<Eigen::Vector3f>& pts,
   std::mt19937 rng(seed);
   std::uniform_int_distribution<size_t> pick(0, pts.size() - 1);
   std::optional<FloorPlane> best;
-  int best_score = 0;
+  float best_score = 0.0f;
   for (int it = 0; it < params.iterations; ++it) {
     const Eigen::Vector3f& a = pts[pick(rng)];
     const Eigen::Vector3f n = (pts[pick(rng)] - a).cross(pts[pick(rng)] - a);
     if (n.norm() < 1e-6f) continue;
     const FloorPlane pl = orientTowardsCamera(n.normalized(), a);
     if (!accept(pl)) continue;
-    const int score = countInliers(subset, pl, params);
+    const float score = scorePlane(subset, pl, params).value(params);
     if (score > best_score) {
       best_score = score;
       best = pl;
@@ -96,12 +106,13 @@ std::optional<PlaneFit> fitPlaneRansac(const std::vector<Eigen::Vector3f>& pts,
   if (!best) return std::nullopt;
   std::optional<FloorPlane> refined = refit(pts, *best, params);
   if (!refined || !accept(*refined)) refined = best;
-  return PlaneFit{*refined, countInliers(pts, *refined, params)};
+  const PlaneScore final_score = scorePlane(pts, *refined, params);
+  return PlaneFit{*refined, final_score.inliers, final_score.beyond};
 }
 
 std::optional<PlaneFit> fitFloor(const cv::Mat& points, const FloorParams& params) {
   const int row_begin = static_cast<int>(points.rows * (1.0f - params.lower_fraction));
-  std::vector<Eigen::Vector3f> pts = gridSamples(
+  const std::vector<Eigen::Vector3f> pts = gridSamples(
       points, nullptr, std::max(0, row_begin), std::max(1, params.grid_step),
       params.max_candidate_depth);
   const float cos_max = std::cos(params.max_tilt_deg * kDegToRad);
@@ -109,24 +120,12 @@ std::optional<PlaneFit> fitFloor(const cv::Mat& points, const FloorParams& param
     return -pl.normal.y() > cos_max && pl.offset > params.min_camera_height &&
            pl.offset < params.max_camera_height;
   };
-  std::optional<PlaneFit> best = fitPlaneRansac(pts, params.ransac, plausible, 0x5eed);
-  if (!best || best->inliers < params.min_inliers) return std::nullopt;
-  const FloorPlane top = best->plane;
-  pts.erase(std::remove_if(pts.begin(), pts.end(),
-                           [&](const Eigen::Vector3f& p) {
-                             return top.height(p) > -0.5f * params.lower_plane_min_drop;
-                           }),
-            pts.end());  // keep only what lies clearly below the best plane
-  const float cos_parallel = std::cos(5.0f * kDegToRad);
-  const PlaneAccept below = [&](const FloorPlane& pl) {
-    return plausible(pl) && pl.normal.dot(top.normal) > cos_parallel &&
-           pl.offset > top.offset + params.lower_plane_min_drop;
-  };
-  const std::optional<PlaneFit> lower = fitPlaneRansac(pts, params.ransac, below, 0x10e7);
-  const int needed = std::max(params.min_inliers,
-                              static_cast<int>(params.lower_plane_min_support * best->inliers));
-  if (lower && lower->inliers >= needed) return lower;
-  return best;
+  const std::optional<PlaneFit> fit = fitPlaneRansac(pts, params.ransac, plausible, 0x5eed);
+  if (!fit || fit->inliers < params.min_inliers ||
+      fit->beyond > params.max_below_fraction * fit->inliers) {
+    return std::nullopt;
+  }
+  return fit;
 }
 
 int findWalls(const cv::Mat& points, const cv::Mat& candidates, const Eigen::Vector3f& up,

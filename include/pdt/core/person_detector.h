@@ -15,6 +15,7 @@
 #include "pdt/core/blob_filter.h"
 #include "pdt/core/camera.h"
 #include "pdt/core/haar_fallback.h"
+#include "pdt/core/head_shoulders.h"
 #include "pdt/core/hog_classifier.h"
 #include "pdt/core/segmentation.h"
 #include "pdt/core/sensor_model.h"
@@ -22,7 +23,7 @@
 namespace pdt {
 
 // Which layer confirmed a detection; values are msg/DetectedPerson.msg's DETECTOR_*.
-enum class DetectorLayer : uint8_t { kHog = 0, kHaar = 1, kDepth = 2 };
+enum class DetectorLayer : uint8_t { kHog = 0, kHaar = 1, kDepth = 2, kHeadShoulders = 3 };
 
 struct PersonDetectorParams {
   SegmentationParams segmentation;
@@ -30,6 +31,9 @@ struct PersonDetectorParams {
   HogParams hog;
   HaarParams haar;
   bool use_haar = true;            // the fallback layer (default on)
+  // Depth head-and-shoulders profile for close people whose legs are out of view
+  // (head_shoulders.h); it looks at every blob HOG did not confirm.
+  HeadShouldersParams head_shoulders;
   // Report accepted blobs that no classifier confirmed as DETECTOR_DEPTH (default off: the
   // paper's detector only reports classifier-confirmed people).
   bool emit_depth_only = false;
@@ -55,7 +59,8 @@ struct PersonDetectorParams {
 
 struct PersonDetection {
   DetectorLayer layer = DetectorLayer::kHog;
-  double confidence = 0.0;  // HOG: SVM margin; Haar: merged neighbour count
+  double confidence = 0.0;  // HOG: SVM margin; Haar: merged neighbour count; head-shoulders:
+                            // shoulder / head width
   Eigen::Vector3f position_camera = Eigen::Vector3f::Zero();  // body centroid, optical frame
   Eigen::Vector3f position_base = Eigen::Vector3f::Zero();    // ground point, base_link
   Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();       // of position_base, m^2; z unset
@@ -119,6 +124,9 @@ class PersonDetector {
   // Regions the fallback looks at: accepted blobs HOG turned down, then rejected blobs that
   // may hide a person, nearest first, within haar_max_depth, at most haar_max_regions.
   std::vector<cv::Rect> haarRegions(const PersonDetectionResult& res) const;
+  void headShouldersLayer(const cv::Mat& depth, const CameraIntrinsics& k,
+                          std::vector<PersonDetection>& found,
+                          const PersonDetectionResult& out) const;
   void haarLayer(const cv::Mat& bgr, const cv::Mat& depth, const CameraIntrinsics& k,
                  uint64_t frame_id, std::vector<PersonDetection>& found,
                  PersonDetectionResult& out);

@@ -22,11 +22,15 @@ struct PlaneRansacParams {
   float inlier_base = 0.03f;   // m: a point is an inlier within base + sigmas * sigma_z(d)
   float inlier_sigmas = 2.0f;  // (default 2)
   int score_subset = 400;      // points scored per hypothesis; the winner is rescored on all
+  // Hypothesis score = inliers - below_weight * points beyond the inlier band on the far
+  // side of the plane from the camera (default 0: side does not matter).
+  float below_weight = 0.0f;
 };
 
 struct PlaneFit {
   FloorPlane plane;  // signed distance = normal . p + offset; offset >= 0 (camera side +)
   int inliers = 0;
+  int beyond = 0;    // points beyond the inlier band, on the far side from the camera
 };
 
 // Rejects a hypothesis before it is scored (orientation / offset constraints).
@@ -63,17 +67,18 @@ struct FloorParams {
   float max_camera_height = 2.5f;    // m
   int min_inliers = 120;             // RANSAC support needed to trust an estimate
   int grid_step = 4;                 // working-resolution pixels between candidate samples
-  // A parallel plane at least this far below the best one (m, default 0.15), with at least
-  // this fraction of its support (default 0.25), is the floor instead.
-  float lower_plane_min_drop = 0.15f;
-  float lower_plane_min_support = 0.25f;
-  PlaneRansacParams ransac;
+  // Nothing solid lies below a floor: a plane with more points beneath it than this fraction
+  // of its inliers is a table top, a seat or a slanted fit across objects (default 0.1).
+  float max_below_fraction = 0.1f;
+  // Many hypotheses (default 300): the floor can be a small share of the lower image, and
+  // implausible ones are dropped before they are scored.
+  PlaneRansacParams ransac{300, 0.03f, 2.0f, 400, 2.0f};
 };
 
-// The floor from the depth image alone: the best-supported plane among the lower rows whose
-// normal is within max_tilt_deg of camera -y, lying min/max_camera_height below the camera.
-// A second, parallel plane farther below with a fair share of that support wins: a table
-// top or couch seat can hold more points than the floor it stands on, never lie below it.
+// The floor from the depth image alone: among the lower rows, the plane whose normal is within
+// max_tilt_deg of camera -y, lying min/max_camera_height below the camera, with the most
+// inliers and the fewest points below it (a table top or couch seat can hold more points
+// than the floor it stands on, but has the floor beneath it).
 // `points`: CV_32FC3 optical-frame points (NaN = invalid) at the working resolution.
 std::optional<PlaneFit> fitFloor(const cv::Mat& points, const FloorParams& params);
 

@@ -1,0 +1,104 @@
+// Head-and-shoulders profile on rendered depth: a close person whose legs are below the
+// image is found with and without a floor; furniture and poles of similar size are not.
+#include <gtest/gtest.h>
+
+#include "pdt/core/head_shoulders.h"
+#include "pdt/core/segmentation.h"
+#include "synthetic_depth.h"
+
+namespace {
+
+const pdt::CameraIntrinsics kK;
+
+struct Seen {
+  pdt::SegmentationResult seg;
+  std::vector<pdt::Blob> blobs;
+  cv::Mat depth;
+};
+
+Seen see(const pdt_test::Scene& scene, const Eigen::Isometry3f& mount, bool with_floor) {
+  Seen s;
+  s.depth = pdt_test::renderDepth(scene, kK, mount);
+  pdt::SegmentationParams params;
+  params.floor.estimate = with_floor;
+  pdt::segmentDepth(s.depth, kK, params,
+                    with_floor ? std::optional<Eigen::Isometry3f>(mount) : std::nullopt, s.seg);
+  s.blobs = pdt::extractBlobs(s.seg);
+  return s;
+}
+
+// The blob nearest to the camera.
+const pdt::Blob& nearest(const Seen& s) {
+  size_t best = 0;
+  for (size_t i = 1; i < s.blobs.size(); ++i) {
+    if (s.blobs[i].centroid.z() < s.blobs[best].centroid.z()) best = i;
+  }
+  return s.blobs.at(best);
+}
+
+TEST(HeadShoulders, CloseUpperBodyWithAndWithoutAFloor) {
+  const Eigen::Isometry3f mount = pdt::mountingTransform(1.5f, 0.0f);
+  for (const float x : {0.8f, 1.0f, 1.2f}) {
+    pdt_test::Scene scene;
+    scene.addPerson(x, 0.0f, 1.75f);
+    scene.addWall(4.0f);
+    for (const bool floor : {true, false}) {
+      const Seen s = see(scene, mount, floor);
+      ASSERT_FALSE(s.blobs.empty());
+      const pdt::Blob& b = nearest(s);
+      const auto hs = pdt::headShoulders(s.depth, kK, s.seg.floor, b, {});
+      EXPECT_TRUE(hs.person) << "x " << x << " floor " << floor << ": head " << hs.head_width
+                             << " shoulders " << hs.shoulder_width << " top " << hs.top_height;
+      // 5-95 % extents of a 0.2 m head and a 0.46 m torso, less the edge pixels.
+      EXPECT_NEAR(hs.head_width, 0.19f, 0.04f);
+      EXPECT_NEAR(hs.shoulder_width, 0.41f, 0.05f);
+      if (floor) {
+        EXPECT_NEAR(hs.top_height, 1.75f, 0.1f);
+      }
+    }
+  }
+}
+
+TEST(HeadShoulders, FurnitureAndPolesAreNot) {
+  // Looking down 15 deg from 1.3 m: the chair's backrest top is in view at 1.0 m.
+  const Eigen::Isometry3f mount = pdt::mountingTransform(1.3f, 0.26f);
+  struct Case {
+    const char* what;
+    pdt_test::Scene scene;
+  };
+  std::vector<Case> cases(3);
+  cases[0].what = "cabinet 0.5 m wide";
+  cases[0].scene.boxes.push_back({{0.9f, -0.25f, 0.0f}, {1.3f, 0.25f, 1.8f}});
+  cases[1].what = "pole with a lamp shade";
+  cases[1].scene.cylinders.push_back({0.9f, 0.0f, 0.03f, 0.03f, 0.0f, 1.6f});
+  cases[1].scene.cylinders.push_back({0.9f, 0.0f, 0.2f, 0.2f, 1.6f, 1.85f});
+  cases[2].what = "chair: narrow backrest top, wide seat (top below a seated head)";
+  cases[2].scene.boxes.push_back({{1.0f, -0.06f, 0.45f}, {1.05f, 0.06f, 0.95f}});
+  cases[2].scene.boxes.push_back({{1.0f, -0.25f, 0.0f}, {1.4f, 0.25f, 0.6f}});
+  for (const Case& c : cases) {
+    pdt_test::Scene scene = c.scene;
+    scene.addWall(4.0f);
+    const Seen s = see(scene, mount, true);
+    ASSERT_FALSE(s.blobs.empty()) << c.what;
+    for (const pdt::Blob& b : s.blobs) {
+      const auto hs = pdt::headShoulders(s.depth, kK, s.seg.floor, b, {});
+      EXPECT_FALSE(hs.person) << c.what << ": head " << hs.head_width << " shoulders "
+                              << hs.shoulder_width << " top " << hs.top_height;
+    }
+  }
+}
+
+TEST(HeadShoulders, AWholeBodyInViewIsLeftToHog) {
+  // Feet in view: the whole-body classifiers apply; the profile layer stays out.
+  pdt_test::Scene scene;
+  scene.addPerson(3.0f, 0.0f, 1.75f);
+  const Seen s = see(scene, pdt::mountingTransform(1.1f, 0.17f), true);
+  ASSERT_FALSE(s.blobs.empty());
+  pdt::HeadShouldersParams p;
+  p.max_depth = 4.0f;
+  EXPECT_FALSE(pdt::headShoulders(s.depth, kK, s.seg.floor, nearest(s), p).person);
+  p.require_cut_bottom = false;
+  EXPECT_TRUE(pdt::headShoulders(s.depth, kK, s.seg.floor, nearest(s), p).person);
+}
+
+}  // namespace
