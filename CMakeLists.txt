@@ -103,6 +103,7 @@ if(CATKIN_ENABLE_TESTING)
   find_package(PCL REQUIRED COMPONENTS common io)
   # Tier 1: one gtest binary per test/gtest/test_*.cpp, on the core library, no master.
   file(GLOB PDT_GTESTS CONFIGURE_DEPENDS test/gtest/test_*.cpp)
+  list(FILTER PDT_GTESTS EXCLUDE REGEX "/test_(bag_input|ros_conversions)[^/]*\\.cpp$")
   foreach(test_source ${PDT_GTESTS})
     get_filename_component(test_name ${test_source} NAME_WE)
     catkin_add_gtest(pdt_${test_name} ${test_source})
@@ -110,6 +111,22 @@ if(CATKIN_ENABLE_TESTING)
     target_link_libraries(pdt_${test_name} pdt_core ${PCL_LIBRARIES} gtest_main)
     target_compile_definitions(pdt_${test_name} PRIVATE
       PDT_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
+  endforeach()
+  # Tier 1 on the ROS glue, still without a master: the nodelets' message and image
+  # conversions (test_ros_conversions*.cpp) and the offline runner's bag input helpers
+  # (test_bag_input*.cpp, compiled with src/tools/bag_input.cpp).
+  file(GLOB PDT_GLUE_GTESTS CONFIGURE_DEPENDS test/gtest/test_ros_conversions*.cpp
+    test/gtest/test_bag_input*.cpp)
+  foreach(test_source ${PDT_GLUE_GTESTS})
+    get_filename_component(test_name ${test_source} NAME_WE)
+    set(extra_sources)
+    if(test_name MATCHES "^test_bag_input")
+      set(extra_sources src/tools/bag_input.cpp)
+    endif()
+    catkin_add_gtest(pdt_${test_name} ${test_source} ${extra_sources})
+    target_include_directories(pdt_${test_name} SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+    target_link_libraries(pdt_${test_name} pdt_nodelets pdt_core ${catkin_LIBRARIES} gtest_main)
+    add_dependencies(pdt_${test_name} ${PROJECT_NAME}_generate_messages_cpp)
   endforeach()
   # Tier 3: rostests that start a nodelet manager from a launch file and play a bag.
   file(GLOB PDT_ROSTESTS CONFIGURE_DEPENDS test/rostest/*.test)

@@ -11,6 +11,7 @@
 #include <exception>
 
 #include "pdt/core/depth_image.h"
+#include "ros_conversions.h"
 
 namespace pdt {
 
@@ -41,16 +42,9 @@ class DepthMetricNodelet : public nodelet::Nodelet {
   }
 
   void convertAndPublish(const sensor_msgs::ImageConstPtr& msg) {
-    const auto encoding = depthEncodingFromString(msg->encoding);
-    if (!encoding) {
-      NODELET_ERROR_THROTTLE(5.0,
-                             "depth topic %s has encoding '%s'; expected 16UC1, mono16 or "
-                             "32FC1. Frame skipped.",
-                             sub_.getTopic().c_str(), msg->encoding.c_str());
-      return;
-    }
-    // toCvShare checks step * height against the data size and throws on a corrupt image.
-    cv_bridge::CvImageConstPtr raw = cv_bridge::toCvShare(msg);
+    // Throws std::invalid_argument naming the encoding (not 16UC1 / mono16 / 32FC1) or the
+    // malformed field (step, size, byte order); onDepth logs it and the frame is skipped.
+    const DepthView raw = depthView(msg);
     // Convert straight into the outgoing message's buffer: one pass, no extra copy, and the
     // message goes out as a shared pointer that the manager hands on without copying.
     auto out = boost::make_shared<sensor_msgs::Image>();
@@ -62,7 +56,7 @@ class DepthMetricNodelet : public nodelet::Nodelet {
     out->step = msg->width * sizeof(float);
     out->data.resize(static_cast<size_t>(out->step) * out->height);
     cv::Mat metric(out->height, out->width, CV_32FC1, out->data.data(), out->step);
-    const DepthStats stats = toMetricDepth(raw->image, *encoding, range_, metric);
+    const DepthStats stats = toMetricDepth(raw.image->image, raw.encoding, range_, metric);
     if (stats.valid_pixels == 0) {
       NODELET_WARN_THROTTLE(10.0, "depth frame on %s has no valid pixel in [%.2f, %.2f] m",
                             sub_.getTopic().c_str(), range_.min_depth, range_.max_depth);

@@ -1,7 +1,10 @@
 #include "ros_conversions.h"
 
+#include <sensor_msgs/image_encodings.h>
+
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <stdexcept>
 
 namespace pdt {
@@ -108,6 +111,85 @@ CameraIntrinsics intrinsicsFromCameraInfo(const sensor_msgs::CameraInfo& info, u
     k.cy = (k.cy + 0.5f) * sy - 0.5f;
   }
   return k;
+}
+
+namespace {
+
+namespace enc = sensor_msgs::image_encodings;
+
+const std::string* const kColourEncodings[] = {&enc::BGR8,        &enc::RGB8,
+                                               &enc::MONO8,       &enc::BAYER_RGGB8,
+                                               &enc::BAYER_BGGR8, &enc::BAYER_GBRG8,
+                                               &enc::BAYER_GRBG8};
+
+std::string describe(const sensor_msgs::Image& m) {
+  return std::to_string(m.width) + "x" + std::to_string(m.height) + " " + m.encoding +
+         " image (step " + std::to_string(m.step) + ", " + std::to_string(m.data.size()) +
+         " bytes)";
+}
+
+bool hostIsBigEndian() {
+  const uint16_t one = 1;
+  return *reinterpret_cast<const uint8_t*>(&one) == 0;
+}
+
+}  // namespace
+
+bool isSupportedColourEncoding(const std::string& encoding) {
+  return std::any_of(std::begin(kColourEncodings), std::end(kColourEncodings),
+                     [&](const std::string* e) { return encoding == *e; });
+}
+
+void checkImageLayout(const sensor_msgs::Image& m) {
+  int channels = 0, bits = 0;
+  try {
+    channels = enc::numChannels(m.encoding);
+    bits = enc::bitDepth(m.encoding);
+  } catch (const std::exception&) {
+    throw std::invalid_argument("unknown image encoding '" + m.encoding + "'");
+  }
+  if (m.width == 0 || m.height == 0) throw std::invalid_argument("empty " + describe(m));
+  const uint64_t row = static_cast<uint64_t>(m.width) * static_cast<uint64_t>(channels) *
+                       static_cast<uint64_t>(bits / 8);
+  if (m.step < row) {
+    throw std::invalid_argument("malformed " + describe(m) + ": step < width * " +
+                                std::to_string(row / m.width) + " bytes per pixel");
+  }
+  if (static_cast<uint64_t>(m.step) * m.height != m.data.size()) {
+    throw std::invalid_argument("malformed " + describe(m) + ": step * height != data size");
+  }
+  if (bits > 8 && (m.is_bigendian != 0) != hostIsBigEndian()) {
+    throw std::invalid_argument(describe(m) + " has foreign byte order (is_bigendian " +
+                                std::to_string(m.is_bigendian) + "), not supported");
+  }
+}
+
+cv_bridge::CvImageConstPtr toBgr8(const sensor_msgs::ImageConstPtr& msg) {
+  if (!isSupportedColourEncoding(msg->encoding)) {
+    throw std::invalid_argument("colour image encoding '" + msg->encoding +
+                                "' not supported (rgb8, bgr8, mono8, bayer_rggb8, "
+                                "bayer_bggr8, bayer_gbrg8, bayer_grbg8)");
+  }
+  checkImageLayout(*msg);
+  try {  // bgr8 is shared, the rest converted (cv_bridge demosaics Bayer with cv::cvtColor)
+    return cv_bridge::toCvShare(msg, enc::BGR8);
+  } catch (const cv_bridge::Exception& e) {
+    throw std::invalid_argument("cannot convert " + describe(*msg) + " to bgr8: " + e.what());
+  }
+}
+
+DepthView depthView(const sensor_msgs::ImageConstPtr& msg) {
+  const auto encoding = depthEncodingFromString(msg->encoding);
+  if (!encoding) {
+    throw std::invalid_argument("depth image encoding '" + msg->encoding +
+                                "' not supported (16UC1 or mono16 in mm, 32FC1 in m)");
+  }
+  checkImageLayout(*msg);
+  try {
+    return {cv_bridge::toCvShare(msg), *encoding};
+  } catch (const cv_bridge::Exception& e) {
+    throw std::invalid_argument("cannot read " + describe(*msg) + ": " + e.what());
+  }
 }
 
 }  // namespace pdt
