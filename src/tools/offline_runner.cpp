@@ -1,18 +1,21 @@
 // pdt_offline: the core pipeline over a bag, synchronously, without a ROS master; writes
 // the folder described in doc/runner_output.md (and optionally a bag of the outputs).
 //   pdt_offline BAG --out DIR [options]      (pdt_offline --help lists them)
-// Exit codes: 0 done, 1 bad arguments or configuration, 2 missing or corrupt bag.
+// Exit codes: 0 done, 1 bad arguments or configuration, 2 missing or corrupt bag,
+// 3 nothing processed (no depth or rgb topic, no depth/rgb pairs, every frame skipped).
 #include <opencv2/core/utility.hpp>
 #include <ros/time.h>
 #include <rosbag/bag.h>
 
 #include <chrono>
 #include <climits>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "bag_input.h"
@@ -32,7 +35,10 @@ struct Options {
   std::string bag, out, bag_out, config_dir = PDT_CONFIG_DIR;
   std::string variant = "integrated", segmentation_mode, association;
   pdt::BagTopics topics;
+  pdt::TopicGiven given;
   double pair_tolerance_ms = 20.0;
+  std::optional<double> stamp_offset_ms;
+  double max_stamp_offset_ms = 2000.0;
   long max_frames = -1;
   long stride = 1;
   bool quiet = false, haar_async = false;
@@ -53,9 +59,19 @@ void usage(std::FILE* f) {
       "                          does (default: synchronous, deterministic)\n"
       "  --rgb-topic T           default %s\n"
       "  --depth-topic T         default %s\n"
-      "  --camera-info-topic T   default %s (else camera.yaml's fallback)\n"
+      "  --camera-info-topic T   default %s\n"
       "  --odom-topic T          default %s\n"
-      "  --pair-tolerance MS     max |stamp difference| of a depth/RGB pair (default 20)\n"
+      "                          A default topic the bag lacks is replaced by one found by\n"
+      "                          type: depth = sensor_msgs/Image in 16UC1/mono16/32FC1, rgb =\n"
+      "                          one in rgb8/bgr8/mono8/bayer_*8, camera_info = a CameraInfo\n"
+      "                          of the depth image's frame and size (none: camera.yaml's\n"
+      "                          intrinsics), odom = nav_msgs/Odometry (none: tracking\n"
+      "                          without ego-motion). A topic given here is never replaced.\n"
+      "  --pair-tolerance MS     max |stamp difference - offset| of a depth/RGB pair\n"
+      "                          (default 20)\n"
+      "  --stamp-offset MS       rgb minus depth stamp of simultaneous images (default:\n"
+      "                          estimated from the stamps, the offset pairing the most)\n"
+      "  --max-stamp-offset MS   largest offset the estimate considers (default 2000)\n"
       "  --max-frames N          stop after N processed frames\n"
       "  --stride N              process every Nth RGB-D frame only (default 1; the slow\n"
       "                          full-frame baselines use it on long splits)\n"
@@ -63,7 +79,9 @@ void usage(std::FILE* f) {
       "                          /mbot_person_estimated_data to this bag\n"
       "  --quiet                 no progress bar, warnings or summary\n"
       "  --help                  this text\n"
-      "Exit codes: 0 done, 1 bad arguments or configuration, 2 missing or corrupt bag.\n",
+      "Exit codes: 0 done, 1 bad arguments or configuration, 2 missing or corrupt bag,\n"
+      "  3 nothing processed (no depth or rgb topic, no depth/rgb pairs, every frame\n"
+      "  skipped; the message says which).\n",
       PDT_CONFIG_DIR, t.rgb.c_str(), t.depth.c_str(), t.camera_info.c_str(), t.odom.c_str());
 }
 
@@ -85,11 +103,13 @@ int parse(int argc, char** argv, Options& o) {
     } else if (a == "--variant") { value(o.variant);
     } else if (a == "--segmentation-mode") { value(o.segmentation_mode);
     } else if (a == "--association") { value(o.association);
-    } else if (a == "--rgb-topic") { value(o.topics.rgb);
-    } else if (a == "--depth-topic") { value(o.topics.depth);
-    } else if (a == "--camera-info-topic") { value(o.topics.camera_info);
-    } else if (a == "--odom-topic") { value(o.topics.odom);
+    } else if (a == "--rgb-topic") { value(o.topics.rgb); o.given.rgb = true;
+    } else if (a == "--depth-topic") { value(o.topics.depth); o.given.depth = true;
+    } else if (a == "--camera-info-topic") { value(o.topics.camera_info); o.given.camera_info = true;
+    } else if (a == "--odom-topic") { value(o.topics.odom); o.given.odom = true;
     } else if (a == "--pair-tolerance") { value(v); o.pair_tolerance_ms = std::stod(v);
+    } else if (a == "--stamp-offset") { value(v); o.stamp_offset_ms = std::stod(v);
+    } else if (a == "--max-stamp-offset") { value(v); o.max_stamp_offset_ms = std::stod(v);
     } else if (a == "--stride") { value(v); o.stride = std::max(1L, std::stol(v));
     } else if (a == "--max-frames") { value(v); o.max_frames = std::stol(v);
     } else if (a == "--haar-async") { o.haar_async = true;
@@ -106,6 +126,9 @@ int parse(int argc, char** argv, Options& o) {
   if (!o.association.empty() && o.association != "paper" && o.association != "global")
     throw std::invalid_argument("--association must be paper or global");
   if (!(o.pair_tolerance_ms >= 0.0)) throw std::invalid_argument("--pair-tolerance must be >= 0");
+  if (!(o.max_stamp_offset_ms >= 0.0)) throw std::invalid_argument("--max-stamp-offset must be >= 0");
+  if (o.stamp_offset_ms && !std::isfinite(*o.stamp_offset_ms))
+    throw std::invalid_argument("--stamp-offset must be a number");
   return 0;
 }
 
@@ -118,6 +141,54 @@ std::string num(double v) {
   char buf[32];
   std::snprintf(buf, sizeof(buf), "%.6g", v);
   return buf;
+}
+
+constexpr int kExitNothingProcessed = 3;
+
+// The bag's topics, for messages saying what is missing.
+void printBagTopics(const pdt::BagInput& input) {
+  std::fprintf(stderr, "  the bag has:\n");
+  for (const pdt::BagTopicInfo& t : input.bagTopics()) {
+    std::fprintf(stderr, "    %-50s %s, %zu msgs", t.name.c_str(), t.type.c_str(), t.messages);
+    if (!t.encoding.empty()) std::fprintf(stderr, ", %s", t.encoding.c_str());
+    if (t.width > 0) std::fprintf(stderr, " %ux%u", t.width, t.height);
+    if (!t.frame_id.empty()) std::fprintf(stderr, " in %s", t.frame_id.c_str());
+    std::fprintf(stderr, "\n");
+  }
+}
+
+void printSelection(const pdt::BagInput& input) {
+  const pdt::TopicSelection& s = input.selection();
+  const std::pair<const char*, const pdt::SelectedTopic*> roles[] = {
+      {"depth", &s.depth}, {"rgb", &s.rgb}, {"camera_info", &s.camera_info}, {"odom", &s.odom}};
+  for (const auto& [role, t] : roles) {
+    std::fprintf(stderr, "topic %-12s %s (%s)\n", role, pdt::topicOrNone(t->name).c_str(),
+                 t->how.c_str());
+  }
+}
+
+// The stamp offset line, and the warning when it exceeds the tolerance.
+void printPairing(const pdt::BagInput& input) {
+  const pdt::StampOffset& o = input.stampOffset();
+  const pdt::InputCounts& c = input.counts();
+  const double tol_ms = input.pairTolerance() * 1e3;
+  std::fprintf(stderr, "pairing            rgb - depth stamp offset %+.1f ms (%s); %zu of %zu "
+               "depth frames paired within +-%.0f ms of it\n",
+               o.offset * 1e3, input.offsetGiven() ? "given" : "estimated", input.pairs(),
+               c.depth, tol_ms);
+  if (std::abs(o.offset) * 1e3 > tol_ms) {
+    std::fprintf(stderr,
+                 "WARNING: rgb and depth stamps are %+.1f ms apart, more than the %.0f ms pair "
+                 "tolerance: pairing each depth image with the rgb image stamped %+.1f ms "
+                 "from it (--stamp-offset to set the offset)\n",
+                 o.offset * 1e3, tol_ms, o.offset * 1e3);
+    if (!input.offsetGiven() && o.runner_up_support > 0 &&
+        o.runner_up_support * 10 >= o.support * 9) {
+      std::fprintf(stderr, "WARNING: offset %+.1f ms pairs nearly as many frames (%zu vs %zu): "
+                   "the stamps cannot tell them apart\n",
+                   o.runner_up * 1e3, o.runner_up_support, o.support);
+    }
+  }
 }
 
 }  // namespace
@@ -155,17 +226,30 @@ int main(int argc, char** argv) {
   pdt::OdometryHistory odometry(pdt::OdometryHistoryParams{
       config.node.odom_stale_time, config.node.reset_backwards_time,
       std::numeric_limits<double>::infinity()});
+  pdt::BagInputOptions input_options;
+  input_options.topics = opt.topics;
+  input_options.given = opt.given;
+  input_options.pair_tolerance = opt.pair_tolerance_ms * 1e-3;
+  if (opt.stamp_offset_ms) input_options.stamp_offset = *opt.stamp_offset_ms * 1e-3;
+  input_options.max_stamp_offset = opt.max_stamp_offset_ms * 1e-3;
   try {
-    input = std::make_unique<pdt::BagInput>(opt.bag, opt.topics, opt.pair_tolerance_ms * 1e-3);
+    input = std::make_unique<pdt::BagInput>(opt.bag, input_options);
+    if (!opt.quiet) printSelection(*input);
+    if (!input->problem().empty()) {
+      if (!opt.quiet && input->stampOffset().valid && input->counts().depth > 0 &&
+          input->counts().rgb > 0) {
+        printPairing(*input);
+      }
+      std::fprintf(stderr, "pdt_offline: nothing to process in %s: %s\n", opt.bag.c_str(),
+                   input->problem().c_str());
+      printBagTopics(*input);
+      return kExitNothingProcessed;
+    }
+    if (!opt.quiet) printPairing(*input);
     input->loadOdometry(odometry);
     input->loadStaticTransforms();
   } catch (const std::exception& e) {
     std::fprintf(stderr, "pdt_offline: %s\n", e.what());
-    return 2;
-  }
-  if (input->counts().depth == 0) {
-    std::fprintf(stderr, "pdt_offline: %s has no messages on %s (see --depth-topic)\n",
-                 opt.bag.c_str(), opt.topics.depth.c_str());
     return 2;
   }
   std::unique_ptr<pdt::Pipeline> pipeline;
@@ -183,11 +267,13 @@ int main(int argc, char** argv) {
     return 1;
   }
   if (odometry.empty() && !opt.quiet) {
-    std::fprintf(stderr, "warning: no odometry on %s: tracking without ego-motion\n",
-                 opt.topics.odom.c_str());
+    const std::string& odom = input->topics().odom;
+    std::fprintf(stderr, "WARNING: no odometry (%s): tracking without ego-motion\n",
+                 odom.empty() ? input->selection().odom.how.c_str()
+                              : ("no usable message on " + odom).c_str());
   }
 
-  const std::size_t strided = (input->counts().depth + opt.stride - 1) / opt.stride;
+  const std::size_t strided = (input->pairs() + opt.stride - 1) / opt.stride;
   const std::size_t total = opt.max_frames >= 0
       ? std::min<std::size_t>(strided, static_cast<std::size_t>(opt.max_frames))
       : strided;
@@ -238,6 +324,11 @@ int main(int argc, char** argv) {
       ++index;
       bar.update(index);
       return opt.max_frames < 0 || static_cast<long>(index) < opt.max_frames;
+    }, [&](const std::string& reason, double stamp) {
+      if (!opt.quiet) {
+        std::fprintf(stderr, "\nwarning: frame at %.3f skipped: %s (further ones counted)\n",
+                     stamp, reason.c_str());
+      }
     });
   } catch (const std::exception& e) {
     bar.finish(index);
@@ -250,6 +341,7 @@ int main(int argc, char** argv) {
   if (bag_out.isOpen()) bag_out.close();
 
   const pdt::InputCounts& c = input->counts();
+  for (const auto& [reason, n] : c.skipped) summary.skipped[reason] += n;
   const bool segments = variant == pdt::Variant::kIntegrated || variant == pdt::Variant::kSegHog;
   const auto mode = config.detector.segmentation.mode == pdt::SegmentationMode::kPaper ? "paper" : "robust";
   const auto assoc = config.tracker.association.mode == pdt::AssociationMode::kPaper ? "paper" : "global";
@@ -263,6 +355,8 @@ int main(int argc, char** argv) {
       {"camera_info_topic", jsonString(opt.topics.camera_info)},
       {"odom_topic", jsonString(opt.topics.odom)},
       {"pair_tolerance_ms", num(opt.pair_tolerance_ms)},
+      {"stamp_offset_ms", opt.stamp_offset_ms ? num(*opt.stamp_offset_ms) : "null"},
+      {"max_stamp_offset_ms", num(opt.max_stamp_offset_ms)},
       {"haar_asynchronous", opt.haar_async ? "true" : "false"},
       {"max_frames", std::to_string(opt.max_frames)},
       {"stride", std::to_string(opt.stride)},
@@ -276,7 +370,24 @@ int main(int argc, char** argv) {
       {"odometry_messages", std::to_string(c.odometry)},
       {"frames_without_odometry", std::to_string(summary.notes.count("no odometry") ? summary.notes.at("no odometry") : 0)},
       {"frames_with_camera_info", std::to_string(camera_info_frames)},
+      {"late", std::to_string(c.late)},
+      {"camera_info_messages", std::to_string(c.camera_info)},
       {"mounting", pdt::jsonObject(mounts, 3)}, {"skipped", pdt::jsonObject(skipped, 3)}};
+  // What was read: the topics used and how they were chosen, the stamp offset.
+  const pdt::TopicSelection& sel = input->selection();
+  auto topicJson = [](const pdt::SelectedTopic& t) {
+    return pdt::jsonObject({{"topic", t.name.empty() ? "null" : jsonString(t.name)},
+                            {"how", jsonString(t.how)}}, 4);
+  };
+  const pdt::StampOffset& so = input->stampOffset();
+  const std::vector<std::pair<std::string, std::string>> input_json = {
+      {"depth", topicJson(sel.depth)}, {"rgb", topicJson(sel.rgb)},
+      {"camera_info", topicJson(sel.camera_info)}, {"odom", topicJson(sel.odom)},
+      {"stamp_offset_ms", num(so.offset * 1e3)},
+      {"stamp_offset_source", jsonString(input->offsetGiven() ? "given" : "estimated")},
+      {"pairs", std::to_string(input->pairs())},
+      {"runner_up_offset_ms", std::isfinite(so.runner_up) ? num(so.runner_up * 1e3) : "null"},
+      {"runner_up_pairs", std::to_string(so.runner_up_support)}};
   try {
     writer->writeRunJson({{"bag", jsonString(absolute(opt.bag))},
                           {"variant", jsonString(opt.variant)},
@@ -285,10 +396,24 @@ int main(int argc, char** argv) {
                           {"frames", std::to_string(index)},
                           {"config", pdt::jsonObject(cfg, 2)},
                           {"counts", pdt::jsonObject(counts, 2)},
+                          {"input", pdt::jsonObject(input_json, 2)},
                           {"wall_time_s", num(wall)}});
   } catch (const std::exception& e) {
     std::fprintf(stderr, "pdt_offline: %s\n", e.what());
     return 1;
+  }
+  if (index == 0) {
+    std::size_t skipped_total = 0;
+    std::string reasons;
+    for (const auto& [k, n] : summary.skipped) {
+      skipped_total += n;
+      reasons += (reasons.empty() ? "" : ", ") + k + ": " + std::to_string(n);
+    }
+    std::fprintf(stderr, "pdt_offline: 0 frames processed in %s: %zu depth/rgb pairs at offset "
+                 "%+.1f ms, %zu skipped (%s), %zu dropped as late\n", opt.bag.c_str(),
+                 input->pairs(), so.offset * 1e3, skipped_total,
+                 reasons.empty() ? "-" : reasons.c_str(), c.late);
+    return kExitNothingProcessed;
   }
   if (!opt.quiet) {
     std::fprintf(stderr, "%s: variant %s, segmentation %s, association %s -> %s\n",
