@@ -6,7 +6,8 @@ frame) are matched one-to-one to the GT persons' centroid_camera by the Hungaria
 (scipy linear_sum_assignment) on their distance across and along the optical axis (x and z;
 the image-vertical y is ignored, because the layers report different points of the body:
 HOG the blob centroid, Haar the upper-body centre ~0.5 m higher, and the tracker uses only
-the ground point below either), pairs farther than `max_dist` (0.5 m) forbidden. A GT person in view with visible_fraction >= `min_vis` is *required*:
+the ground point below either), pairs farther than `max_dist` (0.5 m) forbidden. A GT
+person in view with visible_fraction >= `min_vis` is *required*:
 matched -> TP, unmatched -> FN; one below min_vis is don't care (a detection matched to it
 is neither TP nor FP). Unmatched detections are FP; a detection without a camera position
 (empty cam_* cells) cannot match and is an FP.

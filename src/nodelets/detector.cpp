@@ -13,7 +13,6 @@
 #include <ros/package.h>
 #include <ros/ros.h>
 #include <sensor_msgs/Image.h>
-#include <sensor_msgs/image_encodings.h>
 
 #include <opencv2/core.hpp>
 
@@ -79,19 +78,6 @@ class DetectorNodelet : public nodelet::Nodelet {
 
   void process(const sensor_msgs::ImageConstPtr& rgb, const sensor_msgs::ImageConstPtr& depth,
                const DepthBlobArrayConstPtr& accepted, const DepthBlobArrayConstPtr& rejected) {
-    namespace enc = sensor_msgs::image_encodings;
-    const auto depth_encoding = depthEncodingFromString(depth->encoding);
-    if (!depth_encoding) {
-      NODELET_ERROR_THROTTLE(5.0, "depth topic %s has encoding '%s'; expected 16UC1, mono16 or "
-                             "32FC1. Frame skipped.", depth_sub_.getTopic().c_str(),
-                             depth->encoding.c_str());
-      return;
-    }
-    if (rgb->encoding != enc::BGR8 && rgb->encoding != enc::RGB8) {
-      NODELET_ERROR_THROTTLE(5.0, "rgb topic %s has encoding '%s'; expected bgr8 or rgb8. Frame "
-                             "skipped.", rgb_sub_.getTopic().c_str(), rgb->encoding.c_str());
-      return;
-    }
     if (rgb->width != depth->width || rgb->height != depth->height) {
       NODELET_ERROR_THROTTLE(5.0, "rgb %s is %ux%u but depth %s is %ux%u (registered depth "
                              "expected). Frame skipped.", rgb_sub_.getTopic().c_str(), rgb->width,
@@ -99,9 +85,12 @@ class DetectorNodelet : public nodelet::Nodelet {
                              depth->height);
       return;
     }
-    // toCvShare: bgr8 is used in place; rgb8 is converted once.
-    cv_bridge::CvImageConstPtr bgr = cv_bridge::toCvShare(rgb, enc::BGR8);
-    toMetricDepth(cv_bridge::toCvShare(depth)->image, *depth_encoding, DepthRange{}, metric_);
+    // toBgr8: bgr8 is used in place; rgb8, mono8 and bayer_*8 are converted once. It and
+    // depthView throw std::invalid_argument naming the encoding or the malformed field;
+    // onFrame logs that (throttled) and the frame is skipped.
+    const cv_bridge::CvImageConstPtr bgr = toBgr8(rgb);
+    const DepthView raw_depth = depthView(depth);
+    toMetricDepth(raw_depth.image->image, raw_depth.encoding, DepthRange{}, metric_);
 
     BlobFilterResult blobs;
     for (const DepthBlob& b : accepted->blobs) blobs.accepted.push_back(blobFromMsg(b));

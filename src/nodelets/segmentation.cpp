@@ -51,15 +51,10 @@ class SegmentationNodelet : public nodelet::Nodelet {
   }
 
   void process(const sensor_msgs::ImageConstPtr& msg) {
-    const auto encoding = depthEncodingFromString(msg->encoding);
-    if (!encoding) {
-      NODELET_ERROR_THROTTLE(5.0, "depth topic %s has encoding '%s'; expected 16UC1, mono16 or "
-                             "32FC1. Frame skipped.", depth_sub_.getTopic().c_str(),
-                             msg->encoding.c_str());
-      return;
-    }
-    cv_bridge::CvImageConstPtr raw = cv_bridge::toCvShare(msg);
-    toMetricDepth(raw->image, *encoding, DepthRange{}, metric_);
+    // depthView throws std::invalid_argument naming a wrong encoding or a malformed image;
+    // onDepth logs it (throttled) and the frame is skipped.
+    const DepthView raw = depthView(msg);
+    toMetricDepth(raw.image->image, raw.encoding, DepthRange{}, metric_);
     const CameraIntrinsics k = camera_.intrinsics(msg->width, msg->height);
     segmentDepth(metric_, k, params_, camera_.mounting(msg->header), tracker_,
                  msg->header.stamp.toSec(), seg_);

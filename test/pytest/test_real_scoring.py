@@ -22,10 +22,13 @@ def test_two_people_one_detected_one_false_positive_one_miss():
     assert r["pairs"][0][:2] == (0, 0)
 
 
-def test_gate_is_3d_and_one_to_one():
-    # 0.6 m above person 0 (a head-height point): outside the 0.5 m gate
+def test_gate_ignores_height_and_is_one_to_one():
+    # 0.6 m above person 0 (a Haar upper-body centre): the same person
     r = camera.match_frame([[0.0, -0.6, 2.0]], GT2)
-    assert (r["tp"], r["fp"], r["fn"]) == (0, 1, 2)
+    assert (r["tp"], r["fp"]) == (1, 0)
+    # 0.6 m behind person 0 along the optical axis: outside the 0.5 m gate
+    r = camera.match_frame([[0.0, 0.0, 2.6]], GT2[:1])
+    assert (r["tp"], r["fp"], r["fn"]) == (0, 1, 1)
     # two detections on one person: one TP, one FP
     r = camera.match_frame([[0.0, 0.0, 2.0], [0.1, 0.0, 2.0]], GT2[:1])
     assert (r["tp"], r["fp"], r["fn"]) == (1, 1, 0)
