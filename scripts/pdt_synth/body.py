@@ -103,8 +103,15 @@ class _Skeleton:
         self.sh_half = b.shoulder_width / 2 - 0.025
         if posture == "sit":
             self._sit()
+        elif posture == "crouch":
+            self._crouch()
         else:
             self._walk(speed if posture == "walk" else 0.0, phase)
+            if posture == "bend":  # bending forward at the hips, arms hanging
+                self.lean = 1.15
+                self.arms = [(1, 0.0, 0.1), (-1, 0.0, 0.1)]
+            elif posture == "arms_up":  # both arms raised (waving, stretching)
+                self.arms = [(1, 2.75, 0.35), (-1, 2.6, 0.5)]
 
     def _leg(self, side, flex, knee, hip_z):
         hip = np.array([0.0, side * self.hip_half, hip_z])
@@ -141,6 +148,15 @@ class _Skeleton:
         self.arms = [(1, 0.35, 1.1), (-1, 0.35, 1.1)]
         self.lean = -0.05
 
+    def _crouch(self) -> None:
+        flex, knee = 1.3, 2.3  # thighs nearly horizontal, shins tilted back: squatting
+        a = flex - knee
+        self.hip_z = self.ankle_z + self.thigh * math.cos(flex) + self.shin * math.cos(a)
+        self.upper_z = self.hip_z
+        self.legs = [self._leg(s, flex, knee, self.hip_z) for s in (1, -1)]
+        self.arms = [(1, 0.9, 0.4), (-1, 0.9, 0.4)]  # forearms over the knees
+        self.lean = 0.45
+
     def arm(self, side, flex, elbow, shoulder):
         d1 = np.array([math.sin(flex), side * 0.1, -math.cos(flex)])
         elb = shoulder + self.upper_arm * d1 / np.linalg.norm(d1)
@@ -161,24 +177,28 @@ def body_primitives(p: PersonState, label: int, mat0: int) -> PrimList:
     lean = sk.lean
 
     def tl(z_rel):  # forward shift from leaning the torso about the hip
-        return lean * (z_rel - sk.upper_z)
+        return math.sin(lean) * (z_rel - sk.upper_z)
+
+    def tz(z_rel):  # height after leaning the torso about the hip
+        return sk.upper_z + math.cos(lean) * (z_rel - sk.upper_z)
 
     zs = 0.818 * h + up
-    chest_c = np.array([tl(0.70 * h + up), 0.0, 0.70 * h + up])
+    chest_c = np.array([tl(0.70 * h + up), 0.0, tz(0.70 * h + up)])
     chest_r = (b.girth / 2, b.shoulder_width / 2 - 0.01, 0.155 * h)
     body.ellipsoid(chest_c, chest_r, shirt, rot=_lean_rot(lean), label=label, part=CHEST)
     pel_c = np.array([tl(sk.hip_z + 0.05), 0.0, sk.hip_z + 0.05])
     body.ellipsoid(pel_c, (b.girth * 0.47, 0.1 * h, 0.075 * h), pants, label=label, part=PELVIS)
-    neck0 = np.array([tl(zs), 0.0, zs])
-    neck1 = np.array([tl(0.89 * h + up), 0.0, 0.89 * h + up])
+    neck0 = np.array([tl(zs), 0.0, tz(zs)])
+    neck1 = np.array([tl(0.89 * h + up), 0.0, tz(0.89 * h + up)])
     body.capsule(neck0, neck1, 0.05 * rel, skin, label=label, part=NECK)
-    head_c = np.array([tl(0.935 * h + up) + 0.01, 0.0, 0.935 * h + up])
+    head_c = np.array([tl(0.935 * h + up) + 0.01, 0.0, tz(0.935 * h + up)])
     head_r = np.array([0.1, 0.08, 0.115]) * rel ** 0.5
     body.ellipsoid(head_c, head_r, skin, label=label, part=HEAD)
-    body.ellipsoid(head_c + np.array([-0.025, 0.0, 0.012]), head_r * (0.97, 1.07, 0.92), hair,
-                   label=label, part=HAIR)
+    hair_off = _lean_rot(lean).T @ np.array([-0.025, 0.0, 0.012])
+    body.ellipsoid(head_c + hair_off, head_r * (0.97, 1.07, 0.92), hair,
+                   rot=_lean_rot(lean) if abs(lean) > 0.3 else None, label=label, part=HAIR)
     for k, (side, flex, elbow) in enumerate(sk.arms):
-        sh = np.array([tl(zs - 0.03), side * sk.sh_half, zs - 0.03])
+        sh = np.array([tl(zs - 0.03), side * sk.sh_half, tz(zs - 0.03)])
         elb, wrist, d2 = sk.arm(side, flex, elbow, sh)
         body.capsule(sh, elb, 0.045 * rel, shirt, label=label, part=5 + k)
         body.capsule(elb, wrist, 0.037 * rel, shirt, label=label, part=7 + k)
@@ -221,5 +241,11 @@ def _to_world(body: PrimList, p: PersonState) -> PrimList:
 
 def body_centre(p: PersonState) -> np.ndarray:
     """World point at the chest centre (a stable 'where is the person' reference)."""
-    z = 0.70 * p.body.height - (0.53 * p.body.height - 0.48 if p.posture == "sit" else 0.0)
-    return np.array([p.x, p.y, z])
+    if p.posture in ("stand", "walk", "sit", "arms_up"):
+        z = 0.70 * p.body.height - (0.53 * p.body.height - 0.48 if p.posture == "sit" else 0.0)
+        return np.array([p.x, p.y, z])
+    sk = _Skeleton(p.body, p.posture, p.speed, p.gait_phase)
+    h = p.body.height
+    dz = 0.70 * h + sk.upper_z - 0.53 * h - sk.upper_z
+    fwd, z = math.sin(sk.lean) * dz, sk.upper_z + math.cos(sk.lean) * dz
+    return np.array([p.x + fwd * math.cos(p.heading), p.y + fwd * math.sin(p.heading), z])

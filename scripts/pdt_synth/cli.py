@@ -37,7 +37,32 @@ def parser() -> argparse.ArgumentParser:
     p.add_argument("--check", action="store_true",
                    help="render a few frames and verify the scenario's conditions; no bag")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
+    g = p.add_argument_group("camera mounting (default: random per scenario from its seed, "
+                             "height 0.9-1.5 m, pitch 0-20 deg; 'demo' 1.10 m, 10 deg)")
+    g.add_argument("--mount-height", type=float,
+                   help="fix the true camera height, m (pitch: --mount-pitch or 10 deg)")
+    g.add_argument("--mount-pitch", type=float,
+                   help="fix the true downward pitch, deg (height: --mount-height or 1.10)")
+    g.add_argument("--mount-error-height", type=float, default=0.0,
+                   help="/tf_static reports height + this (m); images and GT use the truth")
+    g.add_argument("--mount-error-pitch", type=float, default=0.0,
+                   help="/tf_static reports pitch + this (deg); images and GT use the truth")
     return p
+
+
+def _options(args, **kw):
+    from . import generate
+    from .types import CameraMount
+
+    mount = None
+    if args.mount_height is not None or args.mount_pitch is not None:
+        d = CameraMount()
+        mount = CameraMount(z=d.z if args.mount_height is None else args.mount_height,
+                            tilt_deg=d.tilt_deg if args.mount_pitch is None
+                            else args.mount_pitch)
+    return generate.Options(rate=args.rate, duration=args.duration, mount=mount,
+                            mount_error_height=args.mount_error_height,
+                            mount_error_pitch=args.mount_error_pitch, **kw)
 
 
 def _bag_path(out: Path, name: str, split: str, seed: int | None) -> Path:
@@ -51,7 +76,7 @@ def _check(name: str, args) -> int:
     from . import generate, scenario_checks, scenarios
 
     scn = scenarios.get(name, args.split, args.seed)
-    opt = generate.Options(rate=args.rate, duration=args.duration, progress=False)
+    opt = _options(args, progress=False)
     seq = generate.Sequence(generate.make_plan(scn, opt), opt)
     problems = scenario_checks.path_problems(seq.world, seq.plan)
     problems += scenario_checks.visual_failures(seq)
@@ -78,7 +103,7 @@ def main(argv: list[str] | None = None) -> int:
     if args.all and args.out.suffix == ".bag":
         print("--all needs a directory for --out", file=sys.stderr)
         return 2
-    opt = generate.Options(rate=args.rate, duration=args.duration, progress=not args.quiet)
+    opt = _options(args, progress=not args.quiet)
     total_frames, total_wall = 0, 0.0
     for name in names:
         scn = scenarios.get(name, args.split, args.seed)

@@ -7,6 +7,7 @@ rendered people.
 
 from __future__ import annotations
 
+import math
 import time
 from dataclasses import dataclass, field, replace
 from pathlib import Path
@@ -21,6 +22,25 @@ from .types import CameraMount, Intrinsics, PersonState
 
 EPOCH_S = 1400000000  # s, first stamp of every sequence (fixed for determinism)
 ODOM_RATE = 50.0  # Hz
+DEFAULT_MOUNT = CameraMount()  # 1.10 m, 10 deg: the demo's, and the ISR robot's
+MOUNT_HEIGHT_RANGE = (0.9, 1.5)  # m, camera height of randomised mountings
+MOUNT_PITCH_RANGE = (0.0, 20.0)  # deg, downward pitch of randomised mountings
+# a mounting must keep a standing adult's head (1.75 m) in view at 3.5 m: a camera that
+# cannot see faces at conversation distance is not how a service robot is built
+MOUNT_HEAD_VIEW = (1.75, 3.5)
+
+
+def sample_mount(rng: np.random.Generator, intr: Intrinsics | None = None) -> CameraMount:
+    """A random camera mounting: height uniform in MOUNT_HEIGHT_RANGE, then pitch uniform
+    in [MOUNT_PITCH_RANGE[0], the largest pitch that keeps MOUNT_HEAD_VIEW in the image]."""
+    intr = intr or Intrinsics()
+    h = float(rng.uniform(*MOUNT_HEIGHT_RANGE))
+    half_vfov = math.degrees(math.atan(intr.cy / intr.fy))
+    head_h, head_d = MOUNT_HEAD_VIEW
+    p_max = min(MOUNT_PITCH_RANGE[1], half_vfov - math.degrees(math.atan2(head_h - h, head_d)))
+    p = float(rng.uniform(MOUNT_PITCH_RANGE[0], max(p_max, MOUNT_PITCH_RANGE[0])))
+    return CameraMount(x=DEFAULT_MOUNT.x, y=DEFAULT_MOUNT.y, z=round(h, 4),
+                       tilt_deg=round(p, 3))
 
 
 @dataclass
@@ -29,7 +49,13 @@ class Options:
     duration: float | None = None  # s, None = the scenario's
     seed: int | None = None  # None = the scenario's
     intrinsics: Intrinsics = field(default_factory=Intrinsics)
-    mount: CameraMount = field(default_factory=CameraMount)
+    # None: the scenario's mounting (randomised from its seed, fixed for 'demo');
+    # a CameraMount fixes it for every scenario
+    mount: CameraMount | None = None
+    # error of the mounting that /tf_static reports (tf = truth + error); the images and
+    # /pdt/gt/persons always use the true mounting
+    mount_error_height: float = 0.0  # m
+    mount_error_pitch: float = 0.0  # deg, positive = tf says more nose-down than the truth
     odom_noise: odometry.OdomNoise = field(default_factory=odometry.OdomNoise)
     dropouts: gt.GtDropouts = field(default_factory=gt.GtDropouts)
     progress: bool = True
@@ -50,6 +76,8 @@ class Summary:
     person_in_view: float  # fraction of frames where the target person has visible pixels
     timings_ms: dict
     cpu_s: float = 0.0  # process CPU time: immune to other processes sharing the core
+    mount: CameraMount | None = None  # true camera mounting
+    mount_tf: CameraMount | None = None  # mounting written to /tf_static
 
     @property
     def fps(self) -> float:
@@ -71,7 +99,9 @@ class Summary:
             f"{self.cpu_fps:.1f} frames/s of CPU time)",
             f"ISR GT available (person and robot): {100 * self.gt_available:.0f}% of frames",
             f"target person visible: {100 * self.person_in_view:.0f}% of frames",
-        ]
+        ] + ([f"camera mount: {self.mount.z:.3f} m, pitch {self.mount.tilt_deg:.2f} deg (tf: "
+              f"{self.mount_tf.z:.3f} m, {self.mount_tf.tilt_deg:.2f} deg)"]
+             if self.mount and self.mount_tf else [])
 
 
 def stamp(t: float) -> Time:
@@ -95,6 +125,8 @@ class Plan:
     odom_std: np.ndarray
     avail: gt.Availability
     render_rng: np.random.Generator
+    mount: CameraMount = DEFAULT_MOUNT  # the true mounting (images, GT)
+    mount_tf: CameraMount = DEFAULT_MOUNT  # what /tf_static says (truth + Options error)
 
 
 def make_plan(scn: Scenario, opt: Options) -> Plan:
@@ -104,8 +136,18 @@ def make_plan(scn: Scenario, opt: Options) -> Plan:
         scn = replace(scn, seed=opt.seed)
     if opt.duration is not None:
         scn = replace(scn, duration=opt.duration)
-    r_body, r_motion, r_odom, r_gt, r_render = (
-        np.random.default_rng(s) for s in np.random.SeedSequence(scn.seed).spawn(5))
+    # spawn(6)'s first five children are spawn(5)'s: adding the mount stream changed no
+    # other stream
+    r_body, r_motion, r_odom, r_gt, r_render, r_mount = (
+        np.random.default_rng(s) for s in np.random.SeedSequence(scn.seed).spawn(6))
+    if opt.mount is not None:
+        mount = opt.mount
+    elif scn.fixed_mount is not None:
+        mount = scn.fixed_mount
+    else:
+        mount = sample_mount(r_mount, opt.intrinsics)
+    mount_tf = replace(mount, z=mount.z + opt.mount_error_height,
+                       tilt_deg=mount.tilt_deg + opt.mount_error_pitch)
     bodies = [sample_body(r_body, scn.split) for _ in scn.people]
     tracks: list = []
     for p, b in zip(scn.people, bodies, strict=True):
@@ -119,7 +161,7 @@ def make_plan(scn: Scenario, opt: Options) -> Plan:
     avail = gt.availability(len(cam_times), opt.rate, opt.dropouts, r_gt,
                             has_target=scn.target is not None and bool(scn.people))
     return Plan(scn, bodies, tracks, robot, cam_times, odom_times, odom_gt, odom, odom_std,
-                avail, r_render)
+                avail, r_render, mount, mount_tf)
 
 
 def people_at(plan: Plan, t: float) -> list[PersonState]:
@@ -149,7 +191,8 @@ class Sequence:
 
         self.plan, self.opt = plan, opt
         self.world = make_flat(plan.scenario.world_seed)
-        self.renderer = FrameRenderer(self.world, opt.intrinsics, opt.mount)
+        self.mount = plan.mount  # the true mounting
+        self.renderer = FrameRenderer(self.world, opt.intrinsics, plan.mount)
         self._light = lighting_at
         self._exposure = ExposureState()  # auto-exposure lag carried from frame to frame
         self._cam_pose = camera_pose_world
@@ -174,7 +217,7 @@ class Sequence:
         bag.write(TOPICS.depth, msgbuild.image_depth16(frame.depth_mm, st, k), st)
         bag.write(TOPICS.rgb_info, msgbuild.camera_info(intr, st, k), st)
         bag.write(TOPICS.depth_info, msgbuild.camera_info(intr, st, k), st)
-        t_wc = self._cam_pose(tuple(pose), self.opt.mount)
+        t_wc = self._cam_pose(tuple(pose), self.plan.mount)
         bag.write(TOPICS.persons_gt, gt.persons_msg(people, frame.people, pose, t_wc, st, k), st)
         tgt = self.plan.scenario.target
         target = people[tgt] if tgt is not None and people else None
@@ -197,7 +240,7 @@ def generate(scn: Scenario, out: str | Path, opt: Options | None = None) -> Summ
     in_view = 0
     bar = _progress(n, plan.scenario.name, opt.progress)
     with BagWriter(out) as bag:
-        bag.write_latched(TOPICS.tf_static, msgbuild.tf_static(opt.mount, stamp(0.0)),
+        bag.write_latched(TOPICS.tf_static, msgbuild.tf_static(plan.mount_tf, stamp(0.0)),
                           stamp(0.0))
         j = 0
         for k in range(n):
@@ -215,7 +258,8 @@ def generate(scn: Scenario, out: str | Path, opt: Options | None = None) -> Summ
     return Summary(Path(out), plan.scenario.name, plan.scenario.split, plan.scenario.seed, n,
                    len(plan.bodies), plan.scenario.duration, Path(out).stat().st_size, wall,
                    float(both.mean()) if n else 0.0, in_view / max(n, 1),
-                   {k: v / max(n, 1) for k, v in timings.items()}, cpu)
+                   {k: v / max(n, 1) for k, v in timings.items()}, cpu, plan.mount,
+                   plan.mount_tf)
 
 
 def _progress(n: int, name: str, enabled: bool):

@@ -19,7 +19,9 @@ from . import msgbuild, msgs
 from .bagio import FRAMES
 from .types import PersonState, PersonView
 
-POSTURE_CODE = {"stand": 0, "walk": 1, "sit": 2}
+# 0-2 as documented in msg/PersonGroundTruth.msg; 3 bending, 4 crouching, 5 standing with
+# the arms raised are new codes (to be documented in the .msg)
+POSTURE_CODE = {"stand": 0, "walk": 1, "sit": 2, "bend": 3, "crouch": 4, "arms_up": 5}
 GT_VAR_XY = 0.03**2  # stated accuracy of the stereo GT, m^2
 GT_VAR_YAW = np.deg2rad(3.0) ** 2
 BURST_SHAPE = 3.0  # gamma shape of dropout / availability durations

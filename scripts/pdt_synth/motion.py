@@ -43,6 +43,16 @@ class Sit:
 
 
 @dataclass(frozen=True)
+class Hold:
+    """Stand in place in `posture` ('bend', 'crouch', 'arms_up') for `seconds`, facing
+    `face` (rad, world) if given (turning first, standing)."""
+
+    posture: str
+    seconds: float
+    face: float | None = None
+
+
+@dataclass(frozen=True)
 class PersonScript:
     start: tuple  # (x, y)
     heading: float
@@ -59,11 +69,12 @@ class Track:
     heading: np.ndarray
     speed: np.ndarray
     phase: np.ndarray
-    posture: np.ndarray  # 0 stand, 1 walk, 2 sit (PersonGroundTruth's codes)
+    posture: np.ndarray  # index into POSTURES (0 stand, 1 walk, 2 sit, 3 bend, 4 crouch,
+    # 5 arms_up); gt.POSTURE_CODE maps them to PersonGroundTruth's codes
     arc: np.ndarray = field(default=None)  # cumulative path length, m
 
 
-POSTURES = ("stand", "walk", "sit")
+POSTURES = ("stand", "walk", "sit", "bend", "crouch", "arms_up")
 TURN_RATE = 3.5  # rad/s, people
 YIELD_DIST = 0.8  # m, a walker waits while someone stands this close ahead
 MAX_YIELD = 4.0  # s, then walks on (scenarios must not rely on longer waits)
@@ -143,6 +154,16 @@ class _Person:
                 self.turn_to(face, rate=2.0)
             self.step(0.0)
 
+    def hold(self, posture, seconds, face):
+        if face is not None:
+            while abs(self.turn_to(face, 2.0)) > 1e-3:
+                self.step(0.0)
+        self.v = 0.0
+        code = POSTURES.index(posture)
+        for _ in range(int(round(seconds / SIM_DT))):
+            self.step(0.0, posture=code)
+        self.pause(0.3, None)
+
     def sit(self, seat, heading, seconds):
         self.walk((seat,), 0.4)
         while abs(self.turn_to(heading, 2.0)) > 1e-3:
@@ -165,6 +186,8 @@ def simulate_person(script: PersonScript, height: float, duration: float,
             p.pause(a.seconds, a.face)
         elif isinstance(a, Sit):
             p.sit(a.seat, a.heading, a.seconds)
+        elif isinstance(a, Hold):
+            p.hold(a.posture, a.seconds, a.face)
         else:
             raise TypeError(f"unknown person action {a!r}")
     n = int(np.ceil(duration / SIM_DT)) + 2

@@ -27,7 +27,7 @@ from . import raycast as rc
 from .body import N_PERSON_MATS, body_primitives, person_materials
 from .kinect import KinectDepthModel, NoiseBank, RgbSensorModel
 from .lighting import room_indirect
-from .materials import M_IRDROP, NM
+from .materials import M_COL, M_IRDROP, NM
 from .primitives import PrimList
 from .shading import shade
 from .types import CameraMount, Intrinsics, LightState, PersonView, RenderedFrame
@@ -177,8 +177,10 @@ class FrameRenderer:
               w.room_grid, w.grid_res, lights, lrooms, ind, feet, rad, cos_inc, matbuf)
         clock.lap("shading")
         depth_true = zbuf.astype(np.float32)
-        thr = np.append(self.depth_model.drop_thresholds(mats[:, M_IRDROP]), -1e9)
-        depth_mm = self.depth_model(depth_true, cos_inc, matbuf, thr, rng)
+        albedo = mats[:, M_COL:M_COL + 3].mean(1)
+        tab = self.depth_model.material_table(mats[:, M_IRDROP], albedo)
+        depth_mm = self.depth_model(depth_true, cos_inc, matbuf, tab, rng,
+                                    yaw=float(robot_pose_world[2]))
         clock.lap("kinect_depth")
         bgr = self.rgb_model(rad, light.exposure, rng)
         clock.lap("rgb")

@@ -102,6 +102,16 @@ def holds(kind: str, ctx: dict) -> bool:
         bottom = v.bbox[1] + v.bbox[3]
         # occluded, not cropped: the feet would be inside the image, well below the visible part
         return foot < ctx["intr"].height - 1 and foot - bottom > 0.3 * v.bbox[3]
+    if kind == "close_upper_body":  # 0.6-1.2 m from the camera, feet below the image
+        p = np.linalg.inv(ctx["t_wc"]) @ np.array([ppl[chk.person].x, ppl[chk.person].y, 0, 1])
+        foot = _foot_row(ppl[chk.person], ctx["t_wc"], ctx["intr"])
+        return v.in_view and 0.6 <= p[2] <= 1.2 and foot > ctx["intr"].height
+    if kind == "partly_out":  # cut by the left or right image border
+        return bool(v.in_view and v.bbox and 0.15 < v.visible_fraction < 0.8
+                    and (v.bbox[0] == 0 or v.bbox[0] + v.bbox[2] >= ctx["intr"].width))
+    if kind == "bending":
+        return ppl[chk.person].posture in ("bend", "crouch") and v.in_view \
+            and v.visible_fraction > 0.4
     if kind == "crossing":
         o, so, sp = views[chk.other], ppl[chk.other], ppl[chk.person]
         if not (v.in_view and o.in_view and v.bbox and o.bbox):
@@ -153,7 +163,7 @@ def _context(seq, k: int, chk, render: bool = True) -> dict:
     if render:
         _, _, people, frame = seq.render(k)
         ctx.update(frame=frame, people=people,
-                   t_wc=seq._cam_pose(tuple(pose), seq.opt.mount))
+                   t_wc=seq._cam_pose(tuple(pose), seq.plan.mount))
     else:
         ctx["people"] = people_at(plan, t)
     return ctx

@@ -16,7 +16,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .motion import Drive, Follow, Pause, PersonScript, RobotScript, Sit, Turn, Wait, Walk
+from .motion import Drive, Follow, Hold, Pause, PersonScript, RobotScript, Sit, Turn, Wait, Walk
+from .types import CameraMount
 
 SPLITS = ("train", "eval")
 SEED_BASE = {"train": 100_000, "eval": 900_000}  # seeds of the two splits never overlap
@@ -48,6 +49,7 @@ class Scenario:
     description: str = ""
     checks: tuple = ()
     world_seed: int = 0
+    fixed_mount: object = None  # a types.CameraMount, or None: randomised from the seed
 
 
 @dataclass(frozen=True)
@@ -58,6 +60,7 @@ class Spec:
     lighting: str
     description: str
     build: Callable  # (J, duration) -> (people, robot, checks)
+    fixed_mount: bool = False  # True: the default CameraMount instead of a random one
 
 
 class J:
@@ -349,8 +352,47 @@ def demo(j: J, dur: float):
     return (a, b), robot, checks
 
 
+def close_upper_body(j: J, dur: float):
+    """A person walks up to the standing robot and talks to it at 0.6-1.2 m: feet (and,
+    with raised arms, hands) out of view, then steps sideways half out of the image."""
+    rx, ry = 4.7 + j.rng.uniform(-0.1, 0.1), 1.0
+    face = -PI / 2  # facing the robot (which looks along +y)
+    a = _person(j, (rx + 0.2, 3.6), -PI / 2,
+                Walk(((rx + 0.1, 2.6), (rx, ry + 1.05 + j.rng.uniform(0.0, 0.1))), j.v(0.8)),
+                Pause(j.s(3.0, 0.15), face),
+                Hold("arms_up", j.s(3.0, 0.15), face),
+                Walk(((rx - 0.5, ry + 0.95),), 0.4), Pause(j.s(3.0, 0.15), face),
+                Walk(((rx + 0.25, ry + 0.8),), 0.4), Pause(j.s(2.5, 0.15), face),
+                Hold("bend", j.s(2.5, 0.15), face),
+                Walk(((rx + 0.55, ry + 1.1),), 0.4), Pause(j.s(3.0, 0.15), face),
+                Walk(((rx, 2.9), j.p((4.2, 3.5))), j.v(0.9)), Pause(dur, face))
+    robot = RobotScript((rx, ry, j.yaw(PI / 2)), (Wait(dur),))
+    checks = (Check("close_upper_body", 3.0, 9.0), Check("partly_out", 9.0, 20.0))
+    return (a,), robot, checks
+
+
+def bending(j: J, dur: float):
+    """A person crouches, bends down and raises the arms in the open floor at 1.5-3 m,
+    while a second one walks behind."""
+    a = _person(j, (5.4, 3.3), PI,
+                Walk((j.p((4.3, 2.6), 0.1),), j.v(0.8)),
+                Hold("crouch", j.s(4.0, 0.15), j.yaw(-2.2, 0.3)),
+                Walk((j.p((5.0, 3.0), 0.1),), j.v(0.7)),
+                Hold("bend", j.s(4.0, 0.15), j.yaw(PI, 0.4)),
+                Walk((j.p((4.1, 2.2), 0.1),), j.v(0.7)),
+                Hold("arms_up", j.s(3.0, 0.15), j.yaw(-1.8, 0.3)),
+                Walk((j.p((4.6, 3.2), 0.1),), j.v(0.8)),
+                Hold("crouch", j.s(4.0, 0.15), j.yaw(-1.4, 0.3)), Pause(dur))
+    b = _person(j, (2.4, 3.6), 0.0,
+                Pause(j.s(6.0)), Walk((j.p((3.9, 3.6), 0.05), j.p((5.5, 3.5), 0.05)), j.v(0.9)),
+                Pause(j.s(3.0), PI), Walk((j.p((3.8, 3.65), 0.05),), j.v(0.9)), Pause(dur))
+    robot = RobotScript((5.0, 1.05, j.yaw(2.0)), (Wait(dur),))
+    checks = (Check("bending", 2.0, 12.0), Check("bending", 9.0, 22.0))
+    return (a, b), robot, checks
+
+
 LIBRARY: dict[str, Spec] = {
-    "demo": Spec(0, 20.0, "easy", "normal", demo.__doc__, demo),
+    "demo": Spec(0, 20.0, "easy", "normal", demo.__doc__, demo, fixed_mount=True),
     "walk_by": Spec(1, 25.0, "easy", "normal", walk_by.__doc__, walk_by),
     "torso_only": Spec(2, 30.0, "medium", "normal", torso_only.__doc__, torso_only),
     "against_wall": Spec(3, 35.0, "medium", "normal", against_wall.__doc__, against_wall),
@@ -366,6 +408,9 @@ LIBRARY: dict[str, Spec] = {
                              distractors_only),
     "sitting": Spec(11, 45.0, "medium", "normal", sitting.__doc__, sitting),
     "long_mixed": Spec(12, 200.0, "hard", "change", long_mixed.__doc__, long_mixed),
+    "close_upper_body": Spec(13, 30.0, "hard", "normal", close_upper_body.__doc__,
+                             close_upper_body),
+    "bending": Spec(14, 30.0, "medium", "normal", bending.__doc__, bending),
 }
 REQUIRED = ("walk_by", "torso_only", "against_wall", "two_crossing", "three_people",
             "dim_light", "lighting_change", "robot_following", "out_and_back",
@@ -392,7 +437,8 @@ def get(name: str, split: str = "train", seed: int | None = None, world=None) ->
     return Scenario(name=name, split=split, seed=seed, duration=spec.duration,
                     people=tuple(people), robot=robot, lighting=spec.lighting,
                     difficulty=spec.difficulty, target=0 if people else None,
-                    description=(spec.description or "").strip(), checks=checks)
+                    description=(spec.description or "").strip(), checks=checks,
+                    fixed_mount=CameraMount() if spec.fixed_mount else None)
 
 
 def describe() -> list[str]:

@@ -12,12 +12,17 @@ def model():
     return KinectDepthModel(FX, H, W)
 
 
-def _run(model, depth, ir_dropout=0.0, cos=1.0, seed=0):
+def _run(model, depth, ir_dropout=0.0, cos=1.0, seed=0, albedo=1.0):
     depth = depth.astype(np.float32)
     cos_inc = np.full((H, W), cos, np.float32)
     mat = np.zeros((H, W), np.int16)
-    thr = np.append(model.drop_thresholds(np.array([ir_dropout])), -1e9)
-    return model(depth, cos_inc, mat, thr, np.random.default_rng(seed))
+    tab = model.material_table(np.array([ir_dropout]), np.array([albedo]))
+    return model(depth, cos_inc, mat, tab, np.random.default_rng(seed))
+
+
+def _inner(d):
+    """The image without the registration border bands."""
+    return d[40:-40, 50:-50]
 
 
 def test_range_limits(model):
@@ -26,14 +31,14 @@ def test_range_limits(model):
     assert d.dtype == np.uint16
     assert np.all(d[:, z[0] < 0.49] == 0)
     assert np.all(d[:, z[0] > 8.05] == 0)
-    inside = (z[0] > 0.55) & (z[0] < 7.8)
-    assert np.mean(d[:, inside] > 0) > 0.97
+    inside = (z[0] > 0.55) & (z[0] < 4.0)
+    assert np.mean(_inner(d)[:, inside[50:-50]] > 0) > 0.97
     assert np.all(d[d > 0] >= 500) and np.all(d[d > 0] <= 8000)
     assert np.all(_run(model, np.full((H, W), np.inf)) == 0)
 
 
 def _wall_error(model, z0, seed=0):
-    d = _run(model, np.full((H, W), z0), seed=seed).astype(float) / 1000.0
+    d = _inner(_run(model, np.full((H, W), z0), seed=seed, albedo=1e6)).astype(float) / 1000.0
     valid = d > 0
     return d[valid] - z0, valid.mean()
 
@@ -44,42 +49,46 @@ def test_noise_grows_with_z_squared(model):
     s2, s4 = e2.std(), e4.std()
     ratio = s4 / s2
     assert 3.2 < ratio < 5.0, ratio  # ~ (4/2)^2
-    # Khoshelham & Elberink: 1.425e-3 z^2 (plus 1/8 px quantisation on top)
-    assert 1.425e-3 * 4 * 0.9 < s2 < 1.425e-3 * 4 * 1.6
+    # the calibrated law sigma_a z^2 + sigma_b (plus the disparity quantisation on top)
+    a = model.p.sigma_a * 4 + model.p.sigma_b
+    assert a * 0.9 < s2 < a * 1.6
     assert abs(e2.mean()) < 0.003 and abs(e4.mean()) < 0.012
 
 
 def test_disparity_quantisation_step_grows(model):
-    fb = FX * 0.075
     for z0 in (2.0, 5.0):
-        vals = np.unique(_run(model, np.full((H, W), z0)))
+        vals = np.unique(_run(model, np.full((H, W), z0), albedo=1e6))
         vals = vals[vals > 0].astype(float) / 1000.0
         steps = np.diff(vals)
-        expect = z0 ** 2 / fb / 8.0  # one 1/8 px disparity step
+        expect = z0 ** 2 / model.p.disparity_scale  # one disparity index
         assert np.median(steps) == pytest.approx(expect, rel=0.25)
 
 
 def test_projector_shadow_band_left_of_foreground(model):
     z = np.full((H, W), 4.0)
     z[:, 300:400] = 1.5  # a foreground slab
-    d = _run(model, z)
+    d = _run(model, z, albedo=1e6)[40:-40]
     width = FX * 0.075 * (1 / 1.5 - 1 / 4.0)  # ~16.4 px
     band = d[:, 300 - int(width) + 1:300]
     assert np.mean(band == 0) > 0.97
     assert np.mean(d[:, 300 - int(width) - 6:300 - int(width) - 2] == 0) < 0.1
     assert np.mean(d[:, 402:420] == 0) < 0.1  # nothing on the far side
     flipped = KinectDepthModel(FX, H, W, KinectParams(projector_side=-1.0), bank=model.bank)
-    d2 = _run(flipped, z)
+    d2 = _run(flipped, z, albedo=1e6)[40:-40]
     assert np.mean(d2[:, 401:400 + int(width)] == 0) > 0.97
 
 
 def test_material_dropout_and_grazing(model):
     z = np.full((H, W), 2.0)
-    frac = np.mean(_run(model, z, ir_dropout=0.5) == 0)
+    frac = np.mean(_inner(_run(model, z, ir_dropout=0.5)) == 0)
     assert 0.35 < frac < 0.65
     assert np.mean(_run(model, z, ir_dropout=1.0) == 0) == 1.0
-    assert np.mean(_run(model, z, cos=0.05) == 0) > 0.5
-    assert np.mean(_run(model, z, cos=0.9) == 0) < 0.02
+    assert np.mean(_inner(_run(model, z + 1.0, cos=0.02)) == 0) > 0.5  # grazing: weak return
+    assert np.mean(_inner(_run(model, z, cos=0.9)) == 0) < 0.02
+    # dark and far surfaces lose depth too (weak IR return), bright near ones do not
+    assert np.mean(_inner(_run(model, z + 2.0, albedo=0.0)) == 0) > \
+        np.mean(_inner(_run(model, z + 2.0, albedo=1.0)) == 0) + 0.05
+    assert np.mean(_inner(_run(model, np.full((H, W), 7.0), albedo=0.3)) == 0) > 0.3
 
 
 def test_rgb_saturation_noise_and_determinism():

@@ -117,7 +117,8 @@ def test_projector_shadow_left_of_person(renderer, world):
         left_zero.append(np.mean(f.depth_mm[v, us.min() - 9:us.min() - 2] == 0))
         right_zero.append(np.mean(f.depth_mm[v, us.max() + 3:us.max() + 10] == 0))
     assert np.mean(left_zero) > 0.8
-    assert np.mean(right_zero) < 0.2
+    # the far wall also has (calibrated) signal dropout patches, on both sides alike
+    assert np.mean(right_zero) < np.mean(left_zero) - 0.4
 
 
 def test_train_eval_palettes_disjoint():

@@ -10,6 +10,7 @@ from pdt_synth.types import CameraMount, Intrinsics
 from seqgen import short_bag
 
 INTR = Intrinsics()
+MOUNT = [CameraMount()]  # the sequence's true mounting (set by the fixture)
 
 
 @pytest.fixture(scope="module")
@@ -22,6 +23,7 @@ def frames(tmp_path_factory):
                  for _, m, _ in b.read_messages([TOPICS.depth])]
         gts = [m for _, m, _ in b.read_messages([TOPICS.persons_gt])]
     seq = generate.Sequence(plan, opt)
+    MOUNT[0] = plan.mount
     labels = []
     for k in range(len(gts)):
         f = seq.render(k, sequential=True)[3]
@@ -64,7 +66,7 @@ def test_ground_point_and_distance_agree_with_depth_and_labels(frames):
     depth, gts, labels = frames
     checked = 0
     for d, g, lab in zip(depth, gts, labels, strict=True):
-        t_cw = np.linalg.inv(render.camera_pose_world(_pose(g), CameraMount()))
+        t_cw = np.linalg.inv(render.camera_pose_world(_pose(g), MOUNT[0]))
         for i, p in enumerate(g.persons):
             mask = lab == i
             if not p.in_view:
