@@ -103,7 +103,8 @@ if(CATKIN_ENABLE_TESTING)
   find_package(PCL REQUIRED COMPONENTS common io)
   # Tier 1: one gtest binary per test/gtest/test_*.cpp, on the core library, no master.
   file(GLOB PDT_GTESTS CONFIGURE_DEPENDS test/gtest/test_*.cpp)
-  list(FILTER PDT_GTESTS EXCLUDE REGEX "/test_(bag_input|ros_conversions)[^/]*\\.cpp$")
+  list(FILTER PDT_GTESTS EXCLUDE REGEX
+    "/test_(bag_input|ros_conversions|person_detector|segmentation_real)[^/]*\\.cpp$")
   foreach(test_source ${PDT_GTESTS})
     get_filename_component(test_name ${test_source} NAME_WE)
     catkin_add_gtest(pdt_${test_name} ${test_source})
@@ -113,10 +114,12 @@ if(CATKIN_ENABLE_TESTING)
       PDT_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
   endforeach()
   # Tier 1 on the ROS glue, still without a master: the nodelets' message and image
-  # conversions (test_ros_conversions*.cpp) and the offline runner's bag input helpers
-  # (test_bag_input*.cpp, compiled with src/tools/bag_input.cpp).
+  # conversions (test_ros_conversions*.cpp), the offline runner's bag input helpers
+  # (test_bag_input*.cpp, compiled with src/tools/bag_input.cpp), and the real-frame tests
+  # that load the shipped config/*.yaml through the nodelets' parameter loading.
   file(GLOB PDT_GLUE_GTESTS CONFIGURE_DEPENDS test/gtest/test_ros_conversions*.cpp
-    test/gtest/test_bag_input*.cpp)
+    test/gtest/test_bag_input*.cpp test/gtest/test_person_detector*.cpp
+    test/gtest/test_segmentation_real*.cpp)
   foreach(test_source ${PDT_GLUE_GTESTS})
     get_filename_component(test_name ${test_source} NAME_WE)
     set(extra_sources)
@@ -124,9 +127,13 @@ if(CATKIN_ENABLE_TESTING)
       set(extra_sources src/tools/bag_input.cpp)
     endif()
     catkin_add_gtest(pdt_${test_name} ${test_source} ${extra_sources})
-    target_include_directories(pdt_${test_name} SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
-    target_link_libraries(pdt_${test_name} pdt_nodelets pdt_core ${catkin_LIBRARIES} gtest_main)
+    target_include_directories(pdt_${test_name} SYSTEM PRIVATE ${catkin_INCLUDE_DIRS}
+      ${PCL_INCLUDE_DIRS})
+    target_link_libraries(pdt_${test_name} pdt_nodelets pdt_core ${catkin_LIBRARIES}
+      ${PCL_LIBRARIES} gtest_main)
     add_dependencies(pdt_${test_name} ${PROJECT_NAME}_generate_messages_cpp)
+    target_compile_definitions(pdt_${test_name} PRIVATE
+      PDT_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
   endforeach()
   # Tier 3: rostests that start a nodelet manager from a launch file and play a bag.
   file(GLOB PDT_ROSTESTS CONFIGURE_DEPENDS test/rostest/*.test)

@@ -69,6 +69,10 @@ emit_depth_only: false
 # the clamp on a blob's top height, metres (default 2.1).
 default_person_height: 1.7
 max_person_height: 2.1
+# A blob whose top is lower than this (metres above the floor, default 1.55) is also tried
+# with a HOG window whose head is at the assumed person height: dark hair often returns no
+# depth, so a standing person's blob can end at the forehead or the neck.
+head_dropout_height: 1.55
 # Haar regions: bbox padding per side, fraction of the bbox (default 0.2); farthest region,
 # metres (default 4.5); at most this many regions, nearest first (default 4).
 haar_region_pad: 0.2

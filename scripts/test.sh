@@ -9,6 +9,10 @@ cd "$PDT_ROOT" || exit 1
 # resolve (a container, a fresh chroot) must still reach it: use the loopback address.
 [ -n "${ROS_HOSTNAME:-}" ] || export ROS_IP=${ROS_IP:-127.0.0.1}
 
+# Tests that need ../shared/data fail rather than skip when it is missing (CI semantics):
+# this is the command CI runs.
+export CI=${CI:-1}
+
 failed=()
 run() {
   local name=$1

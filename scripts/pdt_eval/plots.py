@@ -16,7 +16,8 @@ PAPER = {"haar": (1533, 85), "seg_hog": (2639, 520), "integrated": (3459, 32)}
 LABELS = {"integrated": "integrated", "seg_hog": "seg+HOG", "haar": "Haar only",
           "hog_full": "full-frame HOG", "integrated_paperseg": "integrated (paper seg.)",
           "seg_hog_paperseg": "seg+HOG (paper seg.)"}
-LAYER_BGR = {"hog": (255, 128, 0), "haar": (0, 140, 255), "depth": (160, 160, 160)}
+LAYER_BGR = {"hog": (255, 128, 0), "haar": (0, 140, 255), "depth": (160, 160, 160),
+             "head_shoulders": (200, 0, 200)}
 GT_BGR = (0, 200, 0)
 
 

@@ -37,6 +37,36 @@ BlobAxes blobAxes(const FloorEstimate& floor) {
   return a;
 }
 
+namespace {
+
+// Fraction of valid depth over rows [r0, r1) and the box's columns, sampled every 2 px.
+float validFraction(const cv::Mat& depth, int r0, int r1, int c0, int c1) {
+  int valid = 0, total = 0;
+  for (int r = r0; r < r1; r += 2) {
+    const float* row = depth.ptr<float>(r);
+    for (int c = c0; c < c1; c += 2) {
+      valid += std::isfinite(row[c]) && row[c] > 0.0f;
+      ++total;
+    }
+  }
+  return total ? static_cast<float>(valid) / static_cast<float>(total) : 0.0f;
+}
+
+}  // namespace
+
+BorderContact borderContact(const cv::Mat& depth, const cv::Rect& bbox) {
+  // Up to 3 % valid: flying pixels and speckle inside an invalid band.
+  constexpr float kMaxValid = 0.03f;
+  const cv::Rect b = bbox & cv::Rect(0, 0, depth.cols, depth.rows);
+  BorderContact out;
+  if (b.empty()) return out;
+  const int c0 = b.x, c1 = b.x + b.width;
+  out.top = b.y <= 2 || validFraction(depth, 0, b.y, c0, c1) <= kMaxValid;
+  const int bottom = b.y + b.height;
+  out.bottom = bottom >= depth.rows - 2 || validFraction(depth, bottom, depth.rows, c0, c1) <= kMaxValid;
+  return out;
+}
+
 std::vector<Blob> extractBlobs(const SegmentationResult& seg) {
   std::vector<Accumulator> acc(static_cast<size_t>(seg.num_regions) + 1);
   const BlobAxes ax = blobAxes(seg.floor);

@@ -8,10 +8,6 @@ namespace pdt {
 
 namespace {
 
-// Real registered depth leaves an invalid band of up to ~35 px at the image edges, so "at
-// the edge" means within this fraction of the image height.
-constexpr float kEdgeBand = 0.08f;
-
 float quantileOf(std::vector<float>& v, float q) {
   const size_t k = static_cast<size_t>(q * static_cast<float>(v.size() - 1));
   std::nth_element(v.begin(), v.begin() + static_cast<long>(k), v.end());
@@ -37,11 +33,9 @@ HeadShouldersResult headShoulders(const cv::Mat& depth, const CameraIntrinsics& 
                                   const HeadShouldersParams& p) {
   HeadShouldersResult out;
   if (!p.enabled || !(blob.centroid.z() > 0.0f) || blob.centroid.z() > p.max_depth) return out;
-  const int rows = depth.rows;
-  const int edge = static_cast<int>(kEdgeBand * static_cast<float>(rows));
-  if (p.require_cut_bottom &&
-      (blob.bbox.y + blob.bbox.height < rows - edge || blob.bbox.y <= edge)) {
-    return out;
+  if (p.require_cut_bottom) {
+    const BorderContact edge = borderContact(depth, blob.bbox);
+    if (!edge.bottom || edge.top) return out;
   }
   const BlobAxes ax = blobAxes(floor);
   const cv::Rect box = blob.bbox & cv::Rect(0, 0, depth.cols, depth.rows);

@@ -56,11 +56,16 @@ std::optional<float> upperBodyDepth(const cv::Mat& depth, const cv::Rect& r) {
 
 PersonWindow personWindow(const Blob& blob, const FloorEstimate& floor,
                           const CameraIntrinsics& k, const PersonDetectorParams& params) {
+  return personWindow(blob, floor, k, params, blob.bbox.y <= 2);
+}
+
+PersonWindow personWindow(const Blob& blob, const FloorEstimate& floor,
+                          const CameraIntrinsics& k, const PersonDetectorParams& params,
+                          bool top_cut) {
   const Eigen::Vector3f& c = blob.centroid;
   PersonWindow w;
   w.u = k.fx * c.x() / c.z() + k.cx;
   // A top at the image border is the border, not the head (train_hog_svm.py: same rule).
-  const bool top_cut = blob.bbox.y <= 2;
   if (!floor.valid()) {
     w.v_top = static_cast<float>(blob.bbox.y);
     w.v_bottom = w.v_top + k.fy * params.default_person_height / c.z();
@@ -69,7 +74,7 @@ PersonWindow personWindow(const Blob& blob, const FloorEstimate& floor,
   const Eigen::Vector3f& n = floor.plane.normal;
   const Eigen::Vector3f ground = c - floor.plane.height(c) * n;
   if (!(ground.z() > 0.3f)) {  // floor point behind or at the camera: implausible floor
-    return personWindow(blob, FloorEstimate{}, k, params);
+    return personWindow(blob, FloorEstimate{}, k, params, top_cut);
   }
   w.v_bottom = project(k, ground);
   float h = std::isfinite(blob.top_height) ? blob.top_height : params.default_person_height;
@@ -233,8 +238,16 @@ PersonDetectionResult PersonDetector::classify(
   std::vector<PersonDetection> found;
   for (size_t i = 0; i < out.blobs.accepted.size(); ++i) {
     const Blob& b = out.blobs.accepted[i];
-    const auto hit = hog_.classify(bgr, personWindow(b, floor, k, params_));
-    out.hog.push_back(hit.value_or(HogHit{-std::numeric_limits<double>::infinity(), {}, false}));
+    const bool top_cut = borderContact(depth, b.bbox).top;
+    HogHit hit = hog_.classify(bgr, personWindow(b, floor, k, params_, top_cut))
+                     .value_or(HogHit{-std::numeric_limits<double>::infinity(), {}, false});
+    // Dark hair often returns no depth: a standing person's blob then ends at the forehead
+    // or the neck. Try the window of a head at the assumed height too.
+    if (!hit.person && !top_cut && floor.valid() && b.top_height < params_.head_dropout_height) {
+      const auto tall = hog_.classify(bgr, personWindow(b, floor, k, params_, true));
+      if (tall && tall->score > hit.score) hit = *tall;
+    }
+    out.hog.push_back(hit);
     if (out.hog.back().person) {
       found.push_back(makeDetection(DetectorLayer::kHog, out.hog.back().score, b.centroid, b.bbox,
                                     static_cast<int>(i)));

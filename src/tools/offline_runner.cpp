@@ -280,6 +280,9 @@ int main(int argc, char** argv) {
   pdt::ProgressBar bar(total, !opt.quiet);
   pdt::RunSummary summary;
   std::map<std::string, std::size_t> mounting_used;
+  std::map<std::string, std::size_t> floor_sources;  // floor tracker state per frame
+  std::size_t floor_disagreements = 0;
+  std::string last_disagreement;
   std::size_t camera_info_frames = 0;
   const auto t0 = std::chrono::steady_clock::now();
   std::uint64_t index = 0;
@@ -305,6 +308,14 @@ int main(int argc, char** argv) {
       if (out->outcome == pdt::FrameOutcome::kOutOfOrder) ++summary.notes["out-of-order"];
       if (out->outcome == pdt::FrameOutcome::kReset) ++summary.notes["tracker resets"];
       ++mounting_used[out->mounting];
+      if (out->record.floor) {
+        const pdt::FloorTrackStatus& fs = *out->record.floor;
+        ++floor_sources[pdt::floorSourceName(fs.source)];
+        if (fs.prior_disagrees) {
+          ++floor_disagreements;
+          last_disagreement = pdt::describeFloorVsPrior(fs);
+        }
+      }
       camera_info_frames += out->camera_info_used ? 1 : 0;
       if (bag_out.isOpen()) {
         const ros::Time stamp = frame.depth->header.stamp;
@@ -348,6 +359,9 @@ int main(int argc, char** argv) {
   std::vector<std::pair<std::string, std::string>> mounts, skipped;
   for (const auto& [k, n] : mounting_used) mounts.emplace_back(k, std::to_string(n));
   for (const auto& [k, n] : summary.skipped) skipped.emplace_back(k, std::to_string(n));
+  std::vector<std::pair<std::string, std::string>> floor_json;
+  for (const auto& [k, n] : floor_sources) floor_json.emplace_back(k, std::to_string(n));
+  floor_json.emplace_back("prior_disagrees", std::to_string(floor_disagreements));
   using pdt::jsonString;
   const std::vector<std::pair<std::string, std::string>> cfg = {
       {"config_dir", jsonString(absolute(opt.config_dir))},
@@ -372,7 +386,8 @@ int main(int argc, char** argv) {
       {"frames_with_camera_info", std::to_string(camera_info_frames)},
       {"late", std::to_string(c.late)},
       {"camera_info_messages", std::to_string(c.camera_info)},
-      {"mounting", pdt::jsonObject(mounts, 3)}, {"skipped", pdt::jsonObject(skipped, 3)}};
+      {"mounting", pdt::jsonObject(mounts, 3)}, {"floor", pdt::jsonObject(floor_json, 3)},
+      {"skipped", pdt::jsonObject(skipped, 3)}};
   // What was read: the topics used and how they were chosen, the stamp offset.
   const pdt::TopicSelection& sel = input->selection();
   auto topicJson = [](const pdt::SelectedTopic& t) {
@@ -424,7 +439,18 @@ int main(int argc, char** argv) {
                  c.depth, c.rgb, c.unpaired_depth, c.unpaired_rgb, c.odometry, camera_info_frames);
     for (const auto& [k, n] : mounting_used) std::fprintf(stderr, " %s:%zu", k.c_str(), n);
     std::fprintf(stderr, "\n");
+    if (!floor_sources.empty()) {
+      std::fprintf(stderr, "floor              ");
+      for (const auto& [k, n] : floor_sources) std::fprintf(stderr, " %s:%zu", k.c_str(), n);
+      std::fprintf(stderr, " (frames.csv: camera height, pitch, roll per frame)\n");
+    }
     summary.print(stderr, wall);
+  }
+  if (floor_disagreements > 0 && !opt.quiet) {
+    std::fprintf(stderr, "WARNING: the floor seen in the depth images disagrees with the mounting "
+                 "prior (tf or camera.yaml) in %zu of %llu frames; the floor was used. Last: %s\n",
+                 floor_disagreements, static_cast<unsigned long long>(index),
+                 last_disagreement.c_str());
   }
   return 0;
 }

@@ -154,6 +154,7 @@ std::optional<FrameOutput> Pipeline::process(const RgbdFrame& frame, const Odome
     rec.n_blobs = static_cast<int>(res.blobs.accepted.size() + res.blobs.rejected.size());
     rec.n_accepted = static_cast<int>(res.blobs.accepted.size());
     rec.haar_requested = res.haar_requested;
+    rec.floor = res.floor_status;
     rec.times.segmentation = res.timings.segmentation;
     rec.times.filter = res.timings.filter;
     rec.times.hog = res.timings.hog;

@@ -44,6 +44,7 @@ const char* layerName(std::uint8_t detector) {
   switch (detector) {
     case DetectedPerson::DETECTOR_HOG: return "hog";
     case DetectedPerson::DETECTOR_HAAR: return "haar";
+    case DetectedPerson::DETECTOR_HEAD_SHOULDERS: return "head_shoulders";
     default: return "depth";
   }
 }
@@ -56,11 +57,21 @@ const char* stateName(TrackState state) {
   }
 }
 
+const char* floorSourceName(FloorTrackSource s) {
+  switch (s) {
+    case FloorTrackSource::kPrior: return "prior";
+    case FloorTrackSource::kFitted: return "fitted";
+    case FloorTrackSource::kHeld: return "held";
+    default: return "none";
+  }
+}
+
 RunWriter::RunWriter(const std::string& dir) : dir_(dir) {
   makeDirs(dir_);
   frames_ = open(dir_ + "/frames.csv",
                  "frame,stamp_ns,odom_x,odom_y,odom_yaw,odom_valid,n_blobs,n_accepted,"
-                 "n_detections,n_tracks,haar_requested");
+                 "n_detections,n_tracks,haar_requested,floor_source,camera_height,"
+                 "camera_pitch_deg,camera_roll_deg,prior_disagrees");
   detections_ = open(dir_ + "/detections.csv",
                      "frame,stamp_ns,det,layer,confidence,x,y,z,cam_x,cam_y,cam_z,bbox_x,bbox_y,"
                      "bbox_w,bbox_h");
@@ -88,8 +99,16 @@ void RunWriter::write(const FrameRecord& r, const DetectedPersonArray& dets,
   } else {
     std::fprintf(frames_, "%llu,%llu,,,,0,", f, ns);
   }
-  std::fprintf(frames_, "%s,%s,%zu,%zu,%d\n", cell(r.n_blobs).c_str(), cell(r.n_accepted).c_str(),
+  std::fprintf(frames_, "%s,%s,%zu,%zu,%d,", cell(r.n_blobs).c_str(), cell(r.n_accepted).c_str(),
                dets.detections.size(), n_tracks, r.haar_requested ? 1 : 0);
+  if (r.floor && r.floor->source != FloorTrackSource::kNone) {
+    constexpr double kDeg = 180.0 / 3.14159265358979;
+    const FloorPose& p = r.floor->pose;
+    std::fprintf(frames_, "%s,%.4f,%.3f,%.3f,%d\n", floorSourceName(r.floor->source), p.height,
+                 p.pitch * kDeg, p.roll * kDeg, r.floor->prior_disagrees ? 1 : 0);
+  } else {
+    std::fprintf(frames_, "%s,,,,0\n", r.floor ? "none" : "");
+  }
   for (const DetectedPerson& d : dets.detections) {
     std::fprintf(detections_, "%llu,%llu,%u,%s,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%u,%u,%u,%u\n",
                  f, ns, d.detection_id, layerName(d.detector), d.confidence, d.position.x,

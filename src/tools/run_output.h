@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "pdt/DetectedPersonArray.h"
+#include "pdt/core/floor_tracker.h"
 #include "pdt/core/tracker.h"
 
 namespace pdt {
@@ -26,6 +27,7 @@ struct FrameRecord {
   std::optional<int> n_blobs, n_accepted;  // nullopt for the full-frame baselines
   bool haar_requested = false;
   bool tracked = true;  // false: the tracker dropped the frame (no track rows)
+  std::optional<FloorTrackStatus> floor;  // the floor tracker's state; nullopt: baselines
   StageTimes times;
 };
 
@@ -53,7 +55,8 @@ class RunWriter {
 std::string jsonString(const std::string& s);
 std::string jsonObject(const std::vector<std::pair<std::string, std::string>>& fields,
                        int indent = 1);
-const char* layerName(std::uint8_t detector);  // DetectedPerson::DETECTOR_* -> hog|haar|depth
+const char* layerName(std::uint8_t detector);  // DetectedPerson::DETECTOR_* -> hog|haar|depth|head_shoulders
 const char* stateName(TrackState state);       // tentative | confirmed | coasting
+const char* floorSourceName(FloorTrackSource s);  // none | prior | fitted | held
 
 }  // namespace pdt

@@ -28,6 +28,14 @@ inline std::string sharedDataDir() {
 #endif
 }
 
+// Shared data missing: under CI (the README's test command sets CI) the test fails, else
+// it is skipped. Use as `if (!found) PDT_REQUIRE_SHARED_DATA("what is missing");`.
+#define PDT_REQUIRE_SHARED_DATA(what)                                      \
+  do {                                                                      \
+    if (std::getenv("CI")) GTEST_FAIL() << (what) << " (set PDT_SHARED_DATA)"; \
+    GTEST_SKIP() << (what) << " (set PDT_SHARED_DATA)";                     \
+  } while (0)
+
 inline bool fileExists(const std::string& path) {
   struct stat st;
   return ::stat(path.c_str(), &st) == 0;

@@ -106,7 +106,7 @@ TEST(FullFrameBaselines, MissingCascadeThrows) {
 TEST(FullFrameBaselines, HogFindsPeopleInFivePeople) {
   pdt_test::PcdFrame f;
   const std::string path = pdt_test::sharedDataDir() + "/real/five_people.pcd";
-  if (!pdt_test::loadPcdFrame(path, f)) GTEST_SKIP() << path << " not found (PDT_SHARED_DATA)";
+  if (!pdt_test::loadPcdFrame(path, f)) PDT_REQUIRE_SHARED_DATA(std::string(path) + " not found");
   const std::vector<pdt::BaselineHit> hits = pdt::FullFrameHog().detect(f.bgr);
   // PCL's cloud frame: camera of unknown mounting; the floor comes from a level camera at
   // ~1 m, which is enough to check that the boxes hold depth and land in front of it.

@@ -84,7 +84,7 @@ class RealFrame : public ::testing::Test {
  protected:
   void SetUp() override {
     if (!pdt_test::loadPcdFrame(pdt_test::sharedDataDir() + "/real/five_people.pcd", frame_)) {
-      GTEST_SKIP() << "five_people.pcd not found (set PDT_SHARED_DATA)";
+      PDT_REQUIRE_SHARED_DATA("five_people.pcd not found");
     }
   }
   pdt_test::PcdFrame frame_;

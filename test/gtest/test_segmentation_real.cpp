@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "pcd_frame.h"
+#include "shipped_config.h"
 #include "pdt/core/blob_filter.h"
 
 namespace {
@@ -57,12 +58,16 @@ int matchedCentres(const std::vector<Eigen::Vector3f>& centres, const std::vecto
   return n;
 }
 
+// The shipped segmentation and blob filter (config/*.yaml), with the configured mounting as
+// the prior, as the runner has it for a bag without tf. `mode` is the one deviation: both
+// modes are measured.
 pdt::BlobFilterResult run(const cv::Mat& depth, pdt::SegmentationMode mode,
                           pdt::SegmentationResult& seg) {
-  pdt::SegmentationParams params;
+  const pdt::PipelineConfig c = pdt_test::shippedConfig();
+  pdt::SegmentationParams params = c.detector.segmentation;
   params.mode = mode;
-  pdt::segmentDepth(depth, pdt::CameraIntrinsics{}, params, std::nullopt, seg);
-  return pdt::filterBlobs(seg, pdt::BlobFilterParams{});
+  pdt::segmentDepth(depth, pdt::CameraIntrinsics{}, params, c.camera.mounting(), seg);
+  return pdt::filterBlobs(seg, c.detector.filter);
 }
 
 void printFloor(const char* tag, const pdt::SegmentationResult& seg) {
@@ -76,7 +81,7 @@ void printFloor(const char* tag, const pdt::SegmentationResult& seg) {
 TEST(SegmentationReal, FivePeopleRobustCoversAllFive) {
   pdt_test::PcdFrame frame;
   if (!loadOrSkip("five_people.pcd", frame)) {
-    GTEST_SKIP() << "five_people.pcd not found (set PDT_SHARED_DATA)";
+    PDT_REQUIRE_SHARED_DATA("five_people.pcd not found");
   }
   if (const char* dump = std::getenv("PDT_DUMP_DEPTH_RAW")) {  // input for the benchmark
     cv::Mat mm;
@@ -103,7 +108,7 @@ TEST(SegmentationReal, FivePeopleRobustCoversAllFive) {
 TEST(SegmentationReal, FivePeoplePaperModeReport) {
   pdt_test::PcdFrame frame;
   if (!loadOrSkip("five_people.pcd", frame)) {
-    GTEST_SKIP() << "five_people.pcd not found (set PDT_SHARED_DATA)";
+    PDT_REQUIRE_SHARED_DATA("five_people.pcd not found");
   }
   pdt::SegmentationResult seg;
   const pdt::BlobFilterResult res = run(frame.depth, pdt::SegmentationMode::kPaper, seg);
@@ -117,7 +122,7 @@ TEST(SegmentationReal, FivePeoplePaperModeReport) {
 TEST(SegmentationReal, DeskSceneFewCandidates) {
   pdt_test::PcdFrame frame;
   if (!loadOrSkip("no_people_desk.pcd", frame)) {
-    GTEST_SKIP() << "no_people_desk.pcd not found (set PDT_SHARED_DATA)";
+    PDT_REQUIRE_SHARED_DATA("no_people_desk.pcd not found");
   }
   for (const auto mode : {pdt::SegmentationMode::kRobust, pdt::SegmentationMode::kPaper}) {
     pdt::SegmentationResult seg;

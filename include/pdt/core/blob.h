@@ -35,6 +35,16 @@ struct BlobAxes {
 };
 BlobAxes blobAxes(const FloorEstimate& floor);
 
+// Whether a blob's box runs into the image edge above / below it. Real registered depth has
+// an invalid band of 15-35 px along the edges, so "touches the edge" means: between the box
+// and that edge (over the box's columns) there is (almost) no valid depth.
+struct BorderContact {
+  bool top = false;
+  bool bottom = false;
+};
+// `depth`: CV_32FC1, NaN invalid.
+BorderContact borderContact(const cv::Mat& depth, const cv::Rect& bbox);
+
 // One blob per label 1..seg.num_regions that has pixels, ordered by label.
 std::vector<Blob> extractBlobs(const SegmentationResult& seg);
 

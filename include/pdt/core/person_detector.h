@@ -40,6 +40,9 @@ struct PersonDetectorParams {
   // Person height assumed when the blob's top is cut by the image border or unknown.
   float default_person_height = 1.7f;  // m (default 1.7)
   float max_person_height = 2.1f;      // m; clamps the blob's top height (default 2.1)
+  // A blob whose top is lower than this is also tried with its head at
+  // max(top, default_person_height): dark hair often gives no depth (default 1.55 m).
+  float head_dropout_height = 1.55f;
   // Haar regions: rejected blobs that may hide a person (merged with a wall or furniture:
   // too wide / too tall / top too high / too flat) and accepted blobs HOG turned down.
   float haar_region_pad = 0.2f;       // fraction of the bbox added on each side (0.2)
@@ -146,6 +149,11 @@ class PersonDetector {
 };
 
 // Where a person standing in `blob` would appear (see HogClassifier), from the floor.
+// `top_cut`: the blob's top is the image edge, not the head (borderContact); the 4-argument
+// form takes a box starting at row <= 2 as cut.
+PersonWindow personWindow(const Blob& blob, const FloorEstimate& floor,
+                          const CameraIntrinsics& k, const PersonDetectorParams& params,
+                          bool top_cut);
 PersonWindow personWindow(const Blob& blob, const FloorEstimate& floor,
                           const CameraIntrinsics& k, const PersonDetectorParams& params);
 
