@@ -42,8 +42,11 @@ haar:
 head_shoulders:
   # (default true)
   enabled: true
-  # Nearest-to-farthest range it applies to, metres (default 1.6; farther people are HOG's).
-  max_depth: 1.6
+  # Farthest centroid it applies to, metres (default 1.6; 2.5 here: with the vertical field
+  # of view of a Kinect (+-24.6 deg) and a camera at 0.9-1.5 m pitched 0-20 deg, a standing
+  # adult nearer than ~2.5 m has the head or the feet cut by the image edge, and the
+  # whole-body HOG window does not fit).
+  max_depth: 2.5
   # Bands below the blob's top, metres: head 0..head_band (default 0.20), shoulders
   # shoulder_begin..shoulder_end (defaults 0.28, 0.45).
   head_band: 0.20
@@ -69,10 +72,15 @@ emit_depth_only: false
 # the clamp on a blob's top height, metres (default 2.1).
 default_person_height: 1.7
 max_person_height: 2.1
-# A blob whose top is lower than this (metres above the floor, default 1.55) is also tried
-# with a HOG window whose head is at the assumed person height: dark hair often returns no
-# depth, so a standing person's blob can end at the forehead or the neck.
+# A blob whose top is between head_dropout_min_top and head_dropout_height (metres above the
+# floor, defaults 1.25 and 1.55: a standing adult's shoulders are 1.3-1.6 m high) is also
+# tried with a HOG window whose head is at the assumed person height: dark hair often
+# returns no depth, so a standing person's blob can end at the forehead or the neck.
 head_dropout_height: 1.55
+head_dropout_min_top: 1.25
+# That second window is a second chance to fire, so it must beat hit_threshold by this
+# margin, SVM margin units (default 0.5; set a priori, not tuned).
+head_dropout_margin: 0.5
 # Haar regions: bbox padding per side, fraction of the bbox (default 0.2); farthest region,
 # metres (default 4.5); at most this many regions, nearest first (default 4).
 haar_region_pad: 0.2

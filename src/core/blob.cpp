@@ -57,13 +57,18 @@ float validFraction(const cv::Mat& depth, int r0, int r1, int c0, int c1) {
 BorderContact borderContact(const cv::Mat& depth, const cv::Rect& bbox) {
   // Up to 3 % valid: flying pixels and speckle inside an invalid band.
   constexpr float kMaxValid = 0.03f;
+  // Registration bands are at most ~35 px of 480; a wider gap above a head is a far or dark
+  // background that returns no depth, not the edge.
+  const int band = static_cast<int>(0.085f * static_cast<float>(depth.rows));
   const cv::Rect b = bbox & cv::Rect(0, 0, depth.cols, depth.rows);
   BorderContact out;
   if (b.empty()) return out;
   const int c0 = b.x, c1 = b.x + b.width;
-  out.top = b.y <= 2 || validFraction(depth, 0, b.y, c0, c1) <= kMaxValid;
+  out.top = b.y <= 2 || (b.y <= band && validFraction(depth, 0, b.y, c0, c1) <= kMaxValid);
   const int bottom = b.y + b.height;
-  out.bottom = bottom >= depth.rows - 2 || validFraction(depth, bottom, depth.rows, c0, c1) <= kMaxValid;
+  out.bottom = bottom >= depth.rows - 2 ||
+               (bottom >= depth.rows - band &&
+                validFraction(depth, bottom, depth.rows, c0, c1) <= kMaxValid);
   return out;
 }
 

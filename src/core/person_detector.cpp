@@ -243,9 +243,14 @@ PersonDetectionResult PersonDetector::classify(
                      .value_or(HogHit{-std::numeric_limits<double>::infinity(), {}, false});
     // Dark hair often returns no depth: a standing person's blob then ends at the forehead
     // or the neck. Try the window of a head at the assumed height too.
-    if (!hit.person && !top_cut && floor.valid() && b.top_height < params_.head_dropout_height) {
+    if (!hit.person && !top_cut && floor.valid() && b.top_height < params_.head_dropout_height &&
+        b.top_height >= params_.head_dropout_min_top) {
+      // A second try doubles the chances of a false hit: it must clear a higher bar.
       const auto tall = hog_.classify(bgr, personWindow(b, floor, k, params_, true));
-      if (tall && tall->score > hit.score) hit = *tall;
+      if (tall && tall->score > hit.score) {
+        hit = *tall;
+        hit.person = hit.score > params_.hog.hit_threshold + params_.head_dropout_margin;
+      }
     }
     out.hog.push_back(hit);
     if (out.hog.back().person) {

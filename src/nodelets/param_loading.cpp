@@ -207,6 +207,8 @@ PersonDetectorParams loadPersonDetectorParams(const ParamReader& r) {
   r.get("haar_min_width_m", p.haar_min_width_m);
   r.get("haar_max_width_m", p.haar_max_width_m);
   r.get("head_dropout_height", p.head_dropout_height);
+  r.get("head_dropout_min_top", p.head_dropout_min_top);
+  r.get("head_dropout_margin", p.head_dropout_margin);
   HeadShouldersParams& hs = p.head_shoulders;
   r.get("head_shoulders/enabled", hs.enabled);
   r.get("head_shoulders/max_depth", hs.max_depth);

@@ -36,8 +36,9 @@ struct BlobAxes {
 BlobAxes blobAxes(const FloorEstimate& floor);
 
 // Whether a blob's box runs into the image edge above / below it. Real registered depth has
-// an invalid band of 15-35 px along the edges, so "touches the edge" means: between the box
-// and that edge (over the box's columns) there is (almost) no valid depth.
+// an invalid band of 15-35 px along the edges, so "touches the edge" means: the box is within
+// 8.5 % of the image height of that edge and between the two (over the box's columns) there
+// is (almost) no valid depth.
 struct BorderContact {
   bool top = false;
   bool bottom = false;

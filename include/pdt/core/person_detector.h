@@ -40,9 +40,13 @@ struct PersonDetectorParams {
   // Person height assumed when the blob's top is cut by the image border or unknown.
   float default_person_height = 1.7f;  // m (default 1.7)
   float max_person_height = 2.1f;      // m; clamps the blob's top height (default 2.1)
-  // A blob whose top is lower than this is also tried with its head at
-  // max(top, default_person_height): dark hair often gives no depth (default 1.55 m).
+  // A blob whose top is in [head_dropout_min_top, head_dropout_height) is also tried with its
+  // head at max(top, default_person_height): dark hair often gives no depth, and a standing
+  // adult's shoulders are 1.3-1.6 m high (defaults 1.25 and 1.55 m).
   float head_dropout_height = 1.55f;
+  float head_dropout_min_top = 1.25f;
+  // ... and that window must beat the HOG threshold by this margin (default 0.5).
+  float head_dropout_margin = 0.5f;
   // Haar regions: rejected blobs that may hide a person (merged with a wall or furniture:
   // too wide / too tall / top too high / too flat) and accepted blobs HOG turned down.
   float haar_region_pad = 0.2f;       // fraction of the bbox added on each side (0.2)
