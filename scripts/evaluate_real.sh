@@ -3,9 +3,10 @@
 # (cached), run the shipped pipeline (pdt_offline, config/*.yaml, no overrides) on every
 # bag, score per person in the camera frame and print + write out/real/results_table.md.
 #
-#   bash scripts/evaluate_real.sh [--config-dir DIR] [--variant V] [--out DIR] [--force]
+#   bash scripts/evaluate_real.sh [--config-dir DIR] [--variant V] [--out DIR] [--force] [--readme]
 #
-# --config-dir is passed through to pdt_offline (default: its shipped config/).
+# --config-dir is passed through to pdt_offline (default: its shipped config/); --readme
+# writes the pooled table into README.md between its real:begin / real:end markers.
 # Needs the built workspace (.ws/devel/lib/pdt/pdt_offline; scripts/test.sh or demo.sh).
 set -euo pipefail
 ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -13,13 +14,15 @@ OUT=$ROOT/out/real
 VARIANT=integrated
 CONFIG_ARGS=()
 FORCE=()
+README=0
 while [ $# -gt 0 ]; do
   case $1 in
     --config-dir) CONFIG_ARGS=(--config-dir "$2"); shift 2 ;;
     --variant) VARIANT=$2; shift 2 ;;
     --out) OUT=$2; shift 2 ;;
     --force) FORCE=(--force); shift ;;
-    -h|--help) sed -n 2,9p "$0"; exit 0 ;;
+    --readme) README=1; shift ;;
+    -h|--help) sed -n 2,10p "$0"; exit 0 ;;
     *) echo "evaluate_real.sh: unknown argument $1" >&2; exit 1 ;;
   esac
 done
@@ -48,3 +51,8 @@ cd "$ROOT/scripts"
 "$PY" -m pdt_real.table --bags "$OUT" --runs "$RUNS" --variant "$VARIANT" \
   --out "$OUT/results_table.md"
 echo "written: $OUT/results_table.md"
+if [ "$README" = 1 ]; then
+  "$PY" -m pdt_real.readme "$ROOT/README.md" real "$OUT/results_table.md" \
+    --until "Every source frame"
+  echo "README.md: real-frames table updated"
+fi
