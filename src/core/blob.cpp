@@ -24,21 +24,6 @@ struct Accumulator {
   std::vector<float> up, across;
 };
 
-}  // namespace
-
-BlobAxes blobAxes(const FloorEstimate& floor) {
-  BlobAxes a;
-  if (!floor.valid()) return a;
-  a.has_floor = true;
-  a.up = floor.plane.normal;
-  a.offset = floor.plane.offset;
-  const Eigen::Vector3f x(1.0f, 0.0f, 0.0f);
-  a.across = (x - x.dot(a.up) * a.up).normalized();
-  return a;
-}
-
-namespace {
-
 // Fraction of valid depth over rows [r0, r1) and the box's columns, sampled every 2 px.
 float validFraction(const cv::Mat& depth, int r0, int r1, int c0, int c1) {
   int valid = 0, total = 0;
@@ -53,6 +38,17 @@ float validFraction(const cv::Mat& depth, int r0, int r1, int c0, int c1) {
 }
 
 }  // namespace
+
+BlobAxes blobAxes(const FloorEstimate& floor) {
+  BlobAxes a;
+  if (!floor.valid()) return a;
+  a.has_floor = true;
+  a.up = floor.plane.normal;
+  a.offset = floor.plane.offset;
+  const Eigen::Vector3f x(1.0f, 0.0f, 0.0f);
+  a.across = (x - x.dot(a.up) * a.up).normalized();
+  return a;
+}
 
 BorderContact borderContact(const cv::Mat& depth, const cv::Rect& bbox) {
   // Up to 3 % valid: flying pixels and speckle inside an invalid band.

@@ -65,7 +65,8 @@ PersonWindow personWindow(const Blob& blob, const FloorEstimate& floor,
   const Eigen::Vector3f& c = blob.centroid;
   PersonWindow w;
   w.u = k.fx * c.x() / c.z() + k.cx;
-  // A top at the image border is the border, not the head (train_hog_svm.py: same rule).
+  // A cut top is the border, not the head: the head comes from the assumed height
+  // (train_hog_svm.py crops its windows by the same rule).
   if (!floor.valid()) {
     w.v_top = static_cast<float>(blob.bbox.y);
     w.v_bottom = w.v_top + k.fy * params.default_person_height / c.z();
