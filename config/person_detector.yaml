@@ -81,6 +81,14 @@ head_dropout_min_top: 1.25
 # That second window is a second chance to fire, so it must beat hit_threshold by this
 # margin, SVM margin units (default 0.5; set a priori, not tuned).
 head_dropout_margin: 0.5
+# When the floor in use is the mounting prior alone (no floor fit has confirmed it: a shiny
+# floor without depth, a camera looking over the floor, no tf), its ground row can be far
+# off. A blob HOG turned down is then also tried with the floor-free window (the blob's top
+# plus default_person_height, as with mounting_source none), which must beat hit_threshold
+# by unverified_floor_margin, SVM margin units (defaults true and 0.5: a second chance, as
+# above; measured on synthetic sequences with the floor fit off and a wrong prior).
+unverified_floor_retry: true
+unverified_floor_margin: 0.5
 # Haar regions: bbox padding per side, fraction of the bbox (default 0.2); farthest region,
 # metres (default 4.5); at most this many regions, nearest first (default 4).
 haar_region_pad: 0.2

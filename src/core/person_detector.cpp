@@ -181,6 +181,32 @@ void PersonDetector::headShouldersLayer(const cv::Mat& depth, const CameraIntrin
   }
 }
 
+HogHit PersonDetector::classifyBlob(const cv::Mat& bgr, const cv::Mat& depth,
+                                   const CameraIntrinsics& k, const FloorEstimate& floor,
+                                   const Blob& b) const {
+  const bool top_cut = borderContact(depth, b.bbox).top;
+  HogHit hit = hog_.classify(bgr, personWindow(b, floor, k, params_, top_cut))
+                   .value_or(HogHit{-std::numeric_limits<double>::infinity(), {}, false});
+  // A second try doubles the chances of a false hit: it must clear a higher bar.
+  const auto retry = [&](const PersonWindow& w, float margin) {
+    const auto second = hog_.classify(bgr, w);
+    if (second && second->score > hit.score) {
+      hit = *second;
+      hit.person = hit.score > params_.hog.hit_threshold + margin;
+    }
+  };
+  // Dark hair often returns no depth: a standing person's blob then ends at the forehead
+  // or the neck. Try the window of a head at the assumed height too.
+  if (!hit.person && !top_cut && floor.valid() && b.top_height < params_.head_dropout_height &&
+      b.top_height >= params_.head_dropout_min_top) {
+    retry(personWindow(b, floor, k, params_, true), params_.head_dropout_margin);
+  }
+  if (!hit.person && params_.unverified_floor_retry && floor.source == FloorSource::kMounting) {
+    retry(personWindow(b, FloorEstimate{}, k, params_, top_cut), params_.unverified_floor_margin);
+  }
+  return hit;
+}
+
 std::vector<PersonDetection> PersonDetector::suppress(std::vector<PersonDetection> found) const {
   // Classifier layers before depth-only ones, then by confidence; a detection closer than
   // nms_ground_distance on the floor to a kept one is the same person.
@@ -239,20 +265,7 @@ PersonDetectionResult PersonDetector::classify(
   std::vector<PersonDetection> found;
   for (size_t i = 0; i < out.blobs.accepted.size(); ++i) {
     const Blob& b = out.blobs.accepted[i];
-    const bool top_cut = borderContact(depth, b.bbox).top;
-    HogHit hit = hog_.classify(bgr, personWindow(b, floor, k, params_, top_cut))
-                     .value_or(HogHit{-std::numeric_limits<double>::infinity(), {}, false});
-    // Dark hair often returns no depth: a standing person's blob then ends at the forehead
-    // or the neck. Try the window of a head at the assumed height too.
-    if (!hit.person && !top_cut && floor.valid() && b.top_height < params_.head_dropout_height &&
-        b.top_height >= params_.head_dropout_min_top) {
-      // A second try doubles the chances of a false hit: it must clear a higher bar.
-      const auto tall = hog_.classify(bgr, personWindow(b, floor, k, params_, true));
-      if (tall && tall->score > hit.score) {
-        hit = *tall;
-        hit.person = hit.score > params_.hog.hit_threshold + params_.head_dropout_margin;
-      }
-    }
+    const HogHit hit = classifyBlob(bgr, depth, k, floor, b);
     out.hog.push_back(hit);
     if (out.hog.back().person) {
       found.push_back(makeDetection(DetectorLayer::kHog, out.hog.back().score, b.centroid, b.bbox,

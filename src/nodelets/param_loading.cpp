@@ -209,6 +209,8 @@ PersonDetectorParams loadPersonDetectorParams(const ParamReader& r) {
   r.get("head_dropout_height", p.head_dropout_height);
   r.get("head_dropout_min_top", p.head_dropout_min_top);
   r.get("head_dropout_margin", p.head_dropout_margin);
+  r.get("unverified_floor_retry", p.unverified_floor_retry);
+  r.get("unverified_floor_margin", p.unverified_floor_margin);
   HeadShouldersParams& hs = p.head_shoulders;
   r.get("head_shoulders/enabled", hs.enabled);
   r.get("head_shoulders/max_depth", hs.max_depth);

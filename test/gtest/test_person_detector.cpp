@@ -1,5 +1,6 @@
 // Integrated detector on real Kinect frames (PCL's five_people.pcd and a desk scene,
 // BSD-3-Clause; see /work/shared/data/README.md), and the Haar layer's gating.
+#include <algorithm>
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -103,6 +104,36 @@ INSTANTIATE_TEST_SUITE_P(Shipped, RealFramesModels,
                            return info.param == pdt::HogModel::kBoth ? "OursAndDefault"
                                                                      : "OpenCvDefault";
                          });
+
+// A floor the depth never shows (floor fit off here; a shiny floor on a robot): the floor
+// is the configured prior, which is wrong for this camera (1.10 m, 10 deg against PCL's
+// 1.27 m, 4.4 deg). The floor-free second window must recover HOG hits the prior's windows
+// miss, without a false one.
+TEST_F(RealFrames, UnverifiedPriorFloorRetriedWithoutTheFloor) {
+  if (!load("five_people.pcd")) PDT_REQUIRE_SHARED_DATA("five_people.pcd not found");
+  const auto hogHits = [&](bool retry) {
+    pdt::PersonDetectorParams p = shippedParams();
+    p.segmentation.floor.estimate = false;
+    p.use_haar = false;  // HOG alone: the retry is a HOG window
+    p.unverified_floor_retry = retry;
+    pdt::PersonDetector det(p);
+    const auto res = run(det);
+    EXPECT_EQ(res.floor.source, pdt::FloorSource::kMounting);
+    int matched = 0;
+    for (const auto& d : res.persons) {
+      const bool near_truth = std::any_of(kFivePeople.begin(), kFivePeople.end(), [&](auto& t) {
+        return (d.position_camera - t).norm() <= 0.3f;
+      });
+      EXPECT_TRUE(near_truth) << "false positive at " << d.position_camera.transpose();
+      matched += near_truth;
+    }
+    return matched;
+  };
+  const int without = hogHits(false), with = hogHits(true);
+  std::printf("HOG people under the wrong, unverified prior: %d without the retry, %d with\n",
+              without, with);
+  EXPECT_GT(with, without);
+}
 
 TEST_F(RealFrames, GroundPointsOnTheFloorAndCovariancesSet) {
   if (!load("five_people.pcd")) PDT_REQUIRE_SHARED_DATA("five_people.pcd not found");

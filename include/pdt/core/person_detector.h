@@ -47,6 +47,12 @@ struct PersonDetectorParams {
   float head_dropout_min_top = 1.25f;
   // ... and that window must beat the HOG threshold by this margin (default 0.5).
   float head_dropout_margin = 0.5f;
+  // When the floor is the mounting prior alone (no fit has seen it: a shiny floor, a camera
+  // looking over it), its ground row can be far off. A blob HOG turned down is then also
+  // tried with the floor-free window (its top plus default_person_height, as without any
+  // mounting), which must beat the threshold by this margin (default 0.5).
+  bool unverified_floor_retry = true;
+  float unverified_floor_margin = 0.5f;
   // Haar regions: rejected blobs that may hide a person (merged with a wall or furniture:
   // too wide / too tall / top too high / too flat) and accepted blobs HOG turned down.
   float haar_region_pad = 0.2f;       // fraction of the bbox added on each side (0.2)
@@ -137,6 +143,9 @@ class PersonDetector {
   void haarLayer(const cv::Mat& bgr, const cv::Mat& depth, const CameraIntrinsics& k,
                  uint64_t frame_id, std::vector<PersonDetection>& found,
                  PersonDetectionResult& out);
+  // HOG on an accepted blob, with the second-chance windows (head dropout, unverified floor).
+  HogHit classifyBlob(const cv::Mat& bgr, const cv::Mat& depth, const CameraIntrinsics& k,
+                      const FloorEstimate& floor, const Blob& b) const;
   std::vector<PersonDetection> suppress(std::vector<PersonDetection> found) const;
   static void checkImages(const cv::Mat& bgr, const cv::Mat& depth);
   void addAppearance(const cv::Mat& bgr, const cv::Mat& depth, PersonDetection& d);
