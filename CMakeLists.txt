@@ -104,7 +104,7 @@ if(CATKIN_ENABLE_TESTING)
   # Tier 1: one gtest binary per test/gtest/test_*.cpp, on the core library, no master.
   file(GLOB PDT_GTESTS CONFIGURE_DEPENDS test/gtest/test_*.cpp)
   list(FILTER PDT_GTESTS EXCLUDE REGEX
-    "/test_(bag_input|ros_conversions|person_detector|segmentation_real)[^/]*\\.cpp$")
+    "/test_(bag_input|ros_conversions|person_detector|segmentation_real|tracking_session)[^/]*\\.cpp$")
   foreach(test_source ${PDT_GTESTS})
     get_filename_component(test_name ${test_source} NAME_WE)
     catkin_add_gtest(pdt_${test_name} ${test_source})
@@ -116,10 +116,11 @@ if(CATKIN_ENABLE_TESTING)
   # Tier 1 on the ROS glue, still without a master: the nodelets' message and image
   # conversions (test_ros_conversions*.cpp), the offline runner's bag input helpers
   # (test_bag_input*.cpp, compiled with src/tools/bag_input.cpp), and the real-frame tests
-  # that load the shipped config/*.yaml through the nodelets' parameter loading.
+  # that load the shipped config/*.yaml through the nodelets' parameter loading, and the
+  # tracker nodelet's TrackingSession (test_tracking_session*.cpp: the estimate's target).
   file(GLOB PDT_GLUE_GTESTS CONFIGURE_DEPENDS test/gtest/test_ros_conversions*.cpp
     test/gtest/test_bag_input*.cpp test/gtest/test_person_detector*.cpp
-    test/gtest/test_segmentation_real*.cpp)
+    test/gtest/test_segmentation_real*.cpp test/gtest/test_tracking_session*.cpp)
   foreach(test_source ${PDT_GLUE_GTESTS})
     get_filename_component(test_name ${test_source} NAME_WE)
     set(extra_sources)

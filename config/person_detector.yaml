@@ -24,8 +24,10 @@ haar:
   # Run the cascade in a worker thread (default true; the offline runner forces false
   # unless --haar-async, for deterministic results).
   asynchronous: true
-  # A result of frame f is used up to frame f + this, frames (default 1).
-  max_latency_frames: 1
+  # A result is used while its frame is at most this much older than the current frame, by
+  # the images' stamps, seconds (default 0.1: one frame at 15 Hz plus jitter; in time, not
+  # frames, so a 30 Hz camera or dropped frames keep the same staleness bound).
+  max_latency: 0.1
   # Cascade pyramid step, no unit (default 1.1).
   scale_factor: 1.1
   # Merged raw hits needed for a detection, no unit (default 3).
@@ -97,6 +99,19 @@ haar_max_regions: 4
 # Metric width limits of a Haar upper body, metres (defaults 0.25 and 1.1).
 haar_min_width_m: 0.25
 haar_max_width_m: 1.1
+# A body whose top is lower than this above the floor is seated, metres (core default 1.45:
+# a standing adult's head is 1.5-1.9 m high, a seated one's 1.0-1.45 m; 0 = never). It sets
+# the detection's body extent, so that the tracker compares a track's size only with
+# detections of the same extent. Shipped 0: with 1.45 a standing person whose hair returns
+# no depth (blob top 1.3-1.5 m) flips between extents and the track keeps two size models;
+# the pipeline rostest then had 85 instead of 88 of 95 people under a confirmed track.
+# Haar and head-and-shoulders detections are upper bodies either way.
+seated_max_top: 0.0
+# The camera sees the front of the body: the reported ground point is below the body's
+# centre, this far behind the visible surface's centroid along the viewing ray, metres
+# (default 0.10: half an adult's chest depth of 0.20-0.25 m; set from anthropometry, not
+# tuned). The message's position_camera stays the measured centroid.
+body_half_depth: 0.10
 # Two detections closer than this on the floor are one person, metres (default 0.35).
 nms_ground_distance: 0.35
 # Measurement noise of the reported ground point (as in tracker.yaml): sigma along the ray

@@ -13,11 +13,19 @@ uint8 detector                # which layer fired: one of DETECTOR_* above
 # An unset dimension has a variance > 9999.
 geometry_msgs/Point position
 float64[9] position_covariance
-geometry_msgs/Point position_camera  # body centroid in the camera optical frame, metres
+geometry_msgs/Point position_camera  # visible surface centroid in the camera optical frame, metres (position is body_half_depth behind it)
 uint32 bbox_x                 # left column of the pixel bounding box, pixels
 uint32 bbox_y                 # top row, pixels
 uint32 bbox_width             # width, pixels
 uint32 bbox_height            # height, pixels
+# Metric body size and which part of the body it measures; the tracker compares a track's
+# size only with detections of the same extent (a Haar upper body updates a HOG track).
+uint8 EXTENT_FULL_BODY = 0    # standing body: width, stature (head top above the floor)
+uint8 EXTENT_UPPER_BODY = 1   # head and shoulders / upper body (Haar, close person)
+uint8 EXTENT_SEATED = 2       # seated body: width, head top above the floor
+uint8 extent
+float32 body_width            # metres; NaN = unknown
+float32 body_height           # metres; NaN = unknown
 # Torso appearance for the tracker's association: hue-saturation histogram, 8 hue x 8
 # saturation bins, row-major, L1-normalised, no unit. Empty when not computed.
 float32[] appearance

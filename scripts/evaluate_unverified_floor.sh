@@ -13,12 +13,12 @@ stride=3
 bags=${PDT_EVAL_OUT:-$PDT_ROOT/out/eval}/bags
 work=$PDT_ROOT/out/unverified_floor
 rm -rf "$work" && mkdir -p "$work"
+ln -sfn "$PDT_ROOT/models" "$work/models"  # config's model_path is ../models
 settings=(off:false:0.5 margin0.5:true:0.5 margin0.25:true:0.25 margin0:true:0.0)
 for s in "${settings[@]}"; do
   IFS=: read -r name retry margin <<<"$s"
   cfg=$work/config_$name
   cp -r "$PDT_ROOT/config" "$cfg"
-  ln -s "$PDT_ROOT/models" "$work/models" 2>/dev/null || true  # model_path is ../models
   sed -i 's/^mounting_source: tf/mounting_source: params/' "$cfg/camera.yaml"
   sed -i 's/^  estimate: true/  estimate: false/' "$cfg/segmentation.yaml"
   sed -i "s/^unverified_floor_retry: .*/unverified_floor_retry: $retry/; \

@@ -144,6 +144,7 @@ def overall(results: list[dict], opt) -> dict:
             errs = pd.concat([x["tracking"]["_matched"] for _, x in rs
                               if "_matched" in x["tracking"]], ignore_index=True)
             o["per_person_error"] = tracking.error_stats(errs["err"])
+            o["ray_offset"] = tracking.error_stats(errs["ray_offset"])
             # motmetrics 1.4's OVERALL MOTP is NaN once one scenario has no match (0 x NaN
             # weighting); pooled MOTP is by definition the mean matched distance.
             if len(errs):
@@ -202,8 +203,10 @@ def make_figures(results: list[dict], ov: dict, outdir: Path, opt) -> dict:
             st = x["tracking"].get("_single_series")
             if st is not None and len(st):
                 t0 = st["stamp_ns"].iloc[0]
-                ser[f"{v} (primary track)"] = ((st["stamp_ns"] - t0) / 1e9,
-                                               st["primary_err"].to_numpy())
+                # The runner's estimate where it wrote one; older runs: the most-hits track.
+                w = "estimate" if st["estimate_written"].any() else "primary"
+                ser[f"{v} ({SINGLE_VIEWS[w]})"] = ((st["stamp_ns"] - t0) / 1e9,
+                                                   st[f"{w}_err"].to_numpy())
         if ser:
             f["error"] = plots.error_over_time(
                 outdir / f"error_{s}.png", f"{s}: single-target error vs ISR-style GT "
@@ -271,9 +274,19 @@ def _hota_val(o):
     return None
 
 
+# Single-target views (pdt_eval/tracking.py): the runner's estimate is the ISR protocol, the
+# oracle (nearest track to the GT person) an optimistic bound beside it.
+SINGLE_VIEWS = {"estimate": "estimate", "nearest": "oracle: nearest track to GT",
+                "primary": "most-hits track"}
+
 RESULT_HEAD = ["method", "RI", "TP", "FP", "precision", "recall", "inst. P", "inst. R",
-               "inst. F1", "MOTA", "MOTP (m)", "IDF1", "ID sw.", "HOTA", "RMSE (m)",
-               "mean err (m)", "coverage"]
+               "inst. F1", "MOTA", "MOTP (m)", "IDF1", "ID sw.", "HOTA", "RMSE est. (m)",
+               "mean err est. (m)", "coverage est.", "RMSE oracle (m)", "ray bias (m)"]
+
+
+def _single(st: dict, w: str) -> dict:
+    """One view's statistics of a single_target summary; {} when absent (no estimate.csv)."""
+    return st.get(w) or {}
 
 
 def result_rows(ov: dict) -> list[list[str]]:
@@ -282,16 +295,18 @@ def result_rows(ov: dict) -> list[list[str]]:
         d = o.get("detection", {})
         fl, inst = d.get("frame_level", {}), d.get("instance_dist", {})
         m = o.get("mot", {})
-        st = o.get("single_target", {}).get("primary", {})
+        single = o.get("single_target", {})
+        st, orc = _single(single, "estimate"), _single(single, "nearest")
         rows.append([plots.LABELS.get(v, v), f3(fl.get("RI")), f3(fl.get("TP")), f3(fl.get("FP")),
                      f3(fl.get("precision")), f3(fl.get("recall")), f3(inst.get("precision")),
                      f3(inst.get("recall")), f3(inst.get("f1")), f3(m.get("mota")),
                      f3(m.get("motp")), f3(m.get("idf1")), f3(m.get("num_switches")),
                      f3(_hota_val(o)), f3(st.get("rmse")), f3(st.get("mean")),
-                     f3(st.get("coverage"), 2)])
+                     f3(st.get("coverage"), 2), f3(orc.get("rmse")),
+                     f3((o.get("ray_offset") or {}).get("mean"))])
     for v, (tp, fp) in plots.PAPER.items():
         p, r = plots.paper_pr(v)
-        tail = ["0.20 / 0.21", "0.34 / 0.37", "–"] if v == "integrated" else ["–"] * 3
+        tail = ["0.20 / 0.21", "0.34 / 0.37", "–", "–", "–"] if v == "integrated" else ["–"] * 5
         rows.append([f"paper: {plots.LABELS[v]}", str(plots.PAPER_RI), str(tp), str(fp),
                      f"{p:.3f}", f"{r:.3f}"] + ["–"] * 8 + tail)
     return rows
@@ -311,8 +326,8 @@ def text_table(head, rows) -> str:
 
 
 SCEN_HEAD = ["scenario", "method", "frames", "RI", "TP", "FP", "P", "R", "inst. F1",
-             "IoU F1", "MOTA", "MOTP", "IDF1", "ID sw.", "FP (MOT)", "misses", "RMSE",
-             "coverage"]
+             "IoU F1", "MOTA", "MOTP", "IDF1", "ID sw.", "FP (MOT)", "misses", "RMSE est.",
+             "coverage est.", "RMSE oracle"]
 
 
 def scenario_rows(results: list[dict], ov: dict) -> list[list[str]]:
@@ -322,7 +337,8 @@ def scenario_rows(results: list[dict], ov: dict) -> list[list[str]]:
             d = x.get("detection", {})
             fl = d.get("frame_level", {})
             m = ov.get(v, {}).get("mot_per_scenario", {}).get(r["scenario"], {})
-            st = x["tracking"].get("single_target", {}).get("primary", {})
+            single = x["tracking"].get("single_target", {})
+            st, orc = _single(single, "estimate"), _single(single, "nearest")
             rows.append([r["scenario"], v, f3(d.get("frames", {}).get("evaluated_frames")),
                          f3(fl.get("RI")), f3(fl.get("TP")), f3(fl.get("FP")),
                          f3(fl.get("precision")), f3(fl.get("recall")),
@@ -330,7 +346,7 @@ def scenario_rows(results: list[dict], ov: dict) -> list[list[str]]:
                          f3(d.get("instance_iou", {}).get("f1")), f3(m.get("mota")),
                          f3(m.get("motp")), f3(m.get("idf1")), f3(m.get("num_switches")),
                          f3(m.get("num_false_positives")), f3(m.get("num_misses")),
-                         f3(st.get("rmse")), f3(st.get("coverage"), 2)])
+                         f3(st.get("rmse")), f3(st.get("coverage"), 2), f3(orc.get("rmse"))])
     return rows
 
 
@@ -389,10 +405,13 @@ def report_md(results, ov, figs, opt, skipped) -> str:
     L += ["RI/TP/FP/precision/recall: the paper's frame-level protocol (section 4.3). inst.: "
           "one-to-one ground-plane matching. MOTA/MOTP/IDF1/ID sw.: py-motmetrics, 1 m gate, "
           "MOTP = mean matched distance in metres. HOTA: TrackEval, the standard score (mean "
-          "over alpha = 0.05..0.95) with similarity max(0, 1 - d / 2 m). RMSE / mean "
-          "err / coverage: single target (the ISR GT's person) vs the primary confirmed track, "
-          "world frame via eq. 4. Paper rows: section 4.3 counts (4496 RI) and Table 1 "
-          "(Dataset 1 / Dataset 2).", ""]
+          "over alpha = 0.05..0.95) with similarity max(0, 1 - d / 2 m). est.: single target "
+          "by the ISR protocol, the runner's /mbot_person_estimated_data (estimate.csv: the "
+          "engaged person) vs the ISR GT's person, world frame via eq. 4 with the GT robot "
+          "pose; coverage = share of valid GT frames with an estimate. oracle: the output "
+          "track nearest the GT person in each frame, optimistic since it chooses with the "
+          "GT. – for est.: the run has no estimate.csv. Paper rows: section 4.3 counts "
+          "(4496 RI) and Table 1 (Dataset 1 / Dataset 2).", ""]
     L += ["Note: the paper's Table 1 (mean 0.34 m, RMSE 0.20 m, MSE 0.04 m^2) is internally "
           "inconsistent: for one error series RMSE >= mean absolute error, so mean 0.34 m "
           "would need RMSE >= 0.34 m (MSE >= 0.116 m^2). RMSE 0.20 matches its MSE 0.04 only. "
@@ -439,9 +458,13 @@ def report_md(results, ov, figs, opt, skipped) -> str:
                 for k, x in d["instance_dist"]["by_layer"].items())]
         st = o.get("single_target")
         if st and st.get("gt_frames"):
-            for w in ("primary", "nearest"):
-                s = st[w]
-                L += [f"- single target, {w} track: n {s['n']} of {st['gt_frames']} valid GT "
+            for w in ("estimate", "nearest", "primary"):
+                s = st.get(w)
+                if not s:
+                    L += [f"- single target, {SINGLE_VIEWS[w]}: no estimate.csv in the run"]
+                    continue
+                L += [f"- single target, {SINGLE_VIEWS[w]}: n {s['n']} of "
+                      f"{s.get('gt_frames', st['gt_frames'])} valid GT "
                       f"frames (coverage {f3(s['coverage'], 2)}); mean {f3(s['mean'])} m, RMSE "
                       f"{f3(s['rmse'])} m, MSE {f3(s['mse'], 4)} m^2, median {f3(s['median'])} "
                       f"m, p95 {f3(s['p95'])} m, max {f3(s['max'])} m"]
@@ -449,6 +472,10 @@ def report_md(results, ov, figs, opt, skipped) -> str:
         if pe and pe["n"]:
             L += [f"- every GT person, matched tracks: n {pe['n']}; mean {f3(pe['mean'])} m, "
                   f"RMSE {f3(pe['rmse'])} m, median {f3(pe['median'])} m, p95 {f3(pe['p95'])} m"]
+        ro = o.get("ray_offset")
+        if ro and ro["n"]:
+            L += [f"- signed offset of matched tracks along the robot-to-person ray (negative: "
+                  f"nearer the robot): mean {f3(ro['mean'])} m, median {f3(ro['median'])} m"]
         m = o.get("mot")
         if m:
             L += ["- MOT: " + ", ".join(f"{k} {f3(x)}" for k, x in m.items())]

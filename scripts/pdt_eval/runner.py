@@ -1,8 +1,11 @@
 """Read one offline-runner output folder (format: doc/runner_output.md).
 
-A folder holds frames.csv, detections.csv, tracks.csv, timings.csv and run.json. Only
-frames.csv is required; a missing detections/tracks/timings file reads as empty (a run of a
-detector-only variant, or a run that crashed before writing it). Empty cells read as NaN.
+A folder holds frames.csv, detections.csv, tracks.csv, timings.csv, estimate.csv and run.json.
+Only frames.csv is required; a missing detections/tracks/timings file reads as empty (a run of a
+detector-only variant, or a run that crashed before writing it). estimate.csv (the runner's
+/mbot_person_estimated_data) reads as None when absent: runs from before it was written have
+no estimate stream, which is not the same as an estimate that never found anyone. Empty cells
+read as NaN.
 """
 
 from __future__ import annotations
@@ -22,6 +25,7 @@ COLUMNS = {
                "age", "hits", "misses", "matched"],
     "timings": ["frame", "stamp_ns", "segmentation_ms", "filter_ms", "hog_ms", "haar_ms",
                 "detector_ms", "tracker_ms", "total_ms"],
+    "estimate": ["frame", "stamp_ns", "found", "track_id", "x", "y", "var_x", "var_y"],
 }
 REQUIRED = {  # columns the evaluation cannot do without
     "frames": ["frame", "stamp_ns"],
@@ -29,7 +33,9 @@ REQUIRED = {  # columns the evaluation cannot do without
                    "bbox_h"],
     "tracks": ["frame", "stamp_ns", "track_id", "state", "x", "y"],
     "timings": ["frame", "stamp_ns"],
+    "estimate": ["frame", "stamp_ns", "found", "x", "y"],
 }
+TABLES = ("frames", "detections", "tracks", "timings")  # read as empty when absent
 TRACK_STATES = ("tentative", "confirmed", "coasting")
 
 
@@ -47,6 +53,9 @@ class Run:
     tracks: pd.DataFrame
     timings: pd.DataFrame
     missing: list[str] = field(default_factory=list)  # files absent from the folder
+    # Per tracker-stepped frame: found (bool), track_id (engaged, -1 = none), x, y (base_link);
+    # None = the folder has no estimate.csv.
+    estimate: pd.DataFrame | None = None
 
     @property
     def name(self) -> str:
@@ -94,7 +103,7 @@ def read_run(path: str | Path) -> Run:
     if (path / "run.json").is_file():
         meta = json.loads((path / "run.json").read_text())
     tables, missing = {}, []
-    for kind in COLUMNS:
+    for kind in TABLES:
         f = path / f"{kind}.csv"
         if f.is_file() and f.stat().st_size > 0:
             tables[kind] = _read_csv(f, kind)
@@ -119,15 +128,30 @@ def read_run(path: str | Path) -> Run:
     # The paper-mode segmentation is a method of its own in every table ("_paperseg").
     if meta.get("segmentation_mode") == "paper" and variant in ("integrated", "seg_hog"):
         variant += "_paperseg"
-    return Run(path, variant, meta, tables["frames"], det, trk, tables["timings"], missing)
+    return Run(path, variant, meta, tables["frames"], det, trk, tables["timings"], missing,
+               _read_estimate(path / "estimate.csv"))
+
+
+def _read_estimate(f: Path) -> pd.DataFrame | None:
+    if not f.is_file():
+        return None
+    est = _read_csv(f, "estimate") if f.stat().st_size > 0 else empty("estimate")
+    est["found"] = _bool_col(est["found"])
+    est["track_id"] = pd.to_numeric(est["track_id"], errors="coerce").fillna(-1).astype("int64")
+    for c in ("x", "y"):
+        est[c] = pd.to_numeric(est[c], errors="coerce")
+    return est
 
 
 def write_run(path: str | Path, frames: pd.DataFrame, detections: pd.DataFrame | None = None,
-              tracks: pd.DataFrame | None = None, meta: dict | None = None) -> Path:
-    """Write a folder in the documented format (tests, and fake runs for trying the report)."""
+              tracks: pd.DataFrame | None = None, meta: dict | None = None,
+              estimate: pd.DataFrame | None = None) -> Path:
+    """Write a folder in the documented format (tests, and fake runs for trying the report).
+    estimate.csv only when `estimate` is given (None: a run without the estimate stream)."""
     path = Path(path)
     path.mkdir(parents=True, exist_ok=True)
-    for kind, df in (("frames", frames), ("detections", detections), ("tracks", tracks)):
+    tables = [("frames", frames), ("detections", detections), ("tracks", tracks)]
+    for kind, df in tables + ([("estimate", estimate)] if estimate is not None else []):
         df = empty(kind) if df is None else df.copy()
         for c in COLUMNS[kind]:
             if c not in df.columns:

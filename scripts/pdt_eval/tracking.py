@@ -6,11 +6,18 @@ in `states` (default: confirmed only) count as tracker output.
 
 1. ISR-style single target (the paper's Table 1): at every runner frame with valid ISR GT
    (foundperson, foundMBOT, not the failure value), the error is ||q_G - p_G|| between the
-   target's GT and ONE tracker estimate: the confirmed track with the most hits ("primary"
-   track, chosen without looking at the GT; ties: the nearer to the robot), and as a second,
-   optimistic view the confirmed track nearest the GT target ("nearest"). A frame with valid
-   GT but no confirmed track has no error and lowers the coverage. mean, RMSE, MSE, median,
-   95th percentile, std and max are all computed from that one error series.
+   target's GT and ONE tracker estimate, in three views:
+   - "estimate": the runner's own /mbot_person_estimated_data (estimate.csv: the engaged
+     person, posePerson in base_link), taken to the world with the GT robot pose as the ISR
+     evaluator does. This is the ISR protocol: what the robot was told, chosen without the GT.
+     A frame whose estimate has foundperson false has no error and lowers the coverage.
+   - "nearest": the confirmed track nearest the GT target, an optimistic oracle (it picks
+     with the GT). Not a strict bound: it sees only tracks in `states`, and the estimate may
+     report a coasting track (estimate_includes_coasting) where no confirmed one is near.
+   - "primary": the confirmed track with the most hits (ties: the nearer to the robot), the
+     estimate's rule before issue 9; kept for runs without estimate.csv.
+   A frame with valid GT but no confirmed track has no error and lowers the coverage. mean,
+   RMSE, MSE, median, 95th percentile, std and max are all computed from that one series.
    (The paper's Table 1 reports mean 0.34 m with RMSE 0.20 m: impossible for one series,
    since RMSE >= mean of the absolute errors.)
 2. Every GT person (/pdt/gt/persons): CLEAR-MOT and identity metrics with py-motmetrics.
@@ -84,13 +91,15 @@ def target_gt_from_persons(pgt: gtmod.PersonsGT, person_id: int = 0) -> pd.DataF
 
 def single_target(run, target: pd.DataFrame, states=("confirmed",),
                   tol_ns: int = gtmod.STAMP_TOL_NS) -> pd.DataFrame:
-    """Per runner frame with valid target GT: stamp_ns, gt_x, gt_y, and for the 'primary' and
-    'nearest' estimates est_*_x/y (world), *_track and *_err (NaN without an estimate)."""
+    """Per runner frame with valid target GT: stamp_ns, gt_x, gt_y, and for the 'estimate',
+    'primary' and 'nearest' views {view}_x/y (world), {view}_track and {view}_err (NaN
+    without an estimate); estimate_written is False when the run has no estimate.csv."""
     target = target.sort_values("stamp_ns", ignore_index=True)
     rst = run.frames["stamp_ns"].to_numpy()
     k = gtmod.match_stamps(rst, target["stamp_ns"].to_numpy(), tol_ns)
     trk = output_tracks(run, states)
     by = {s: g for s, g in trk.groupby("stamp_ns")}
+    est = _estimates_by_stamp(run)
     rows = []
     for s, gi in zip(rst, k, strict=True):
         if gi < 0:
@@ -98,12 +107,13 @@ def single_target(run, target: pd.DataFrame, states=("confirmed",),
         g = target.iloc[gi]
         pose = (g["robot_x"], g["robot_y"], g["robot_yaw"])
         gxy = np.array([g["person_x"], g["person_y"]])
-        row = dict(stamp_ns=int(s), gt_x=gxy[0], gt_y=gxy[1], robot_x=pose[0], robot_y=pose[1])
+        row = dict(stamp_ns=int(s), gt_x=gxy[0], gt_y=gxy[1], robot_x=pose[0], robot_y=pose[1],
+                   estimate_written=est is not None)
+        row.update(_estimate_view(est.get(int(s)) if est is not None else None, pose, gxy))
         t = by.get(s)
         if t is None or len(t) == 0:
             for w in ("primary", "nearest"):
-                row.update({f"{w}_x": np.nan, f"{w}_y": np.nan, f"{w}_track": -1,
-                            f"{w}_err": np.nan})
+                row.update(_view(w, None, -1, gxy))
             rows.append(row)
             continue
         local = t[["x", "y"]].to_numpy(float)
@@ -114,13 +124,44 @@ def single_target(run, target: pd.DataFrame, states=("confirmed",),
         primary = int(np.lexsort((rng, -hits))[0])
         nearest = int(np.argmin(err))
         for w, i in (("primary", primary), ("nearest", nearest)):
-            row.update({f"{w}_x": world[i, 0], f"{w}_y": world[i, 1],
-                        f"{w}_track": int(t["track_id"].iloc[i]), f"{w}_err": float(err[i])})
+            row.update(_view(w, world[i], int(t["track_id"].iloc[i]), gxy))
         rows.append(row)
     return pd.DataFrame(rows)
 
 
+def _estimates_by_stamp(run) -> dict | None:
+    """{stamp_ns: estimate.csv row} of the run, None if it wrote no estimate.csv."""
+    est = getattr(run, "estimate", None)
+    if est is None:
+        return None
+    return {int(r.stamp_ns): r for r in est.itertuples(index=False)}
+
+
+def _view(w: str, world_xy, track: int, gxy) -> dict:
+    if world_xy is None:
+        return {f"{w}_x": np.nan, f"{w}_y": np.nan, f"{w}_track": track, f"{w}_err": np.nan}
+    return {f"{w}_x": world_xy[0], f"{w}_y": world_xy[1], f"{w}_track": track,
+            f"{w}_err": float(np.linalg.norm(world_xy - gxy))}
+
+
+def _estimate_view(e, pose, gxy) -> dict:
+    """The runner's estimate of this frame through eq. 4 with the GT robot pose (the ISR
+    evaluator's transform); no row (the tracker dropped the frame) or not found: no error."""
+    if e is None:
+        return _view("estimate", None, -1, gxy)
+    if not e.found or not (np.isfinite(e.x) and np.isfinite(e.y)):
+        return _view("estimate", None, int(e.track_id), gxy)
+    return _view("estimate", robot_to_world([e.x, e.y], pose), int(e.track_id), gxy)
+
+
+def _track_changes(tracks: pd.Series) -> int:
+    """How often the reported track id changes (-1, no track, counts as an id)."""
+    return int((tracks.diff().fillna(0) != 0).sum() - int(tracks.iloc[0] == -1))
+
+
 def single_target_summary(series: pd.DataFrame) -> dict:
+    """Error statistics and coverage per view; 'estimate' is None when no run of the series
+    wrote estimate.csv (it is computed over the frames of the runs that did)."""
     if len(series) == 0:
         return dict(gt_frames=0)
     out = dict(gt_frames=int(len(series)))
@@ -128,9 +169,15 @@ def single_target_summary(series: pd.DataFrame) -> dict:
         e = series[f"{w}_err"].to_numpy(float)
         out[w] = error_stats(e)
         out[w]["coverage"] = float(np.isfinite(e).mean())
-    out["primary"]["track_changes"] = int(
-        (series["primary_track"].diff().fillna(0) != 0).sum() -
-        int(series["primary_track"].iloc[0] == -1))
+    out["primary"]["track_changes"] = _track_changes(series["primary_track"])
+    written = series[series["estimate_written"]] if "estimate_written" in series else series[:0]
+    out["estimate"] = None
+    if len(written):
+        e = written["estimate_err"].to_numpy(float)
+        out["estimate"] = error_stats(e)
+        out["estimate"]["coverage"] = float(np.isfinite(e).mean())
+        out["estimate"]["gt_frames"] = int(len(written))
+        out["estimate"]["track_changes"] = _track_changes(written["estimate_track"])
     return out
 
 
@@ -167,7 +214,8 @@ def mot_frames(run, pgt: gtmod.PersonsGT, states=("confirmed",), max_d: float = 
                 if not req[gj]:
                     keep[ti] = False
         out.append(dict(frame=int(fid), stamp_ns=int(s), gt_ids=gid[req], gt_xy=gxy[req],
-                        trk_ids=tid[keep], trk_xy=txy[keep], dont_care=int((~keep).sum())))
+                        trk_ids=tid[keep], trk_xy=txy[keep], dont_care=int((~keep).sum()),
+                        robot_xy=np.array([gf["robot_x"], gf["robot_y"]], float)))
     return out
 
 
@@ -186,15 +234,28 @@ def mot_summary(accs: list, names: list[str], overall: bool = True) -> pd.DataFr
                            generate_overall=overall and len(accs) > 1)
 
 
+def ray_offset(f: dict, person, track) -> float:
+    """Signed offset (m) of the track from the GT person along the robot-to-person ray:
+    negative = nearer the robot (a depth camera sees the body's front, not its centre)."""
+    g = f["gt_xy"][list(f["gt_ids"]).index(person)]
+    t = f["trk_xy"][list(f["trk_ids"]).index(track)]
+    ray = g - f["robot_xy"]
+    n = float(np.linalg.norm(ray))
+    return float((t - g) @ ray / n) if n > 1e-6 else float("nan")
+
+
 def matched_errors(acc: mm.MOTAccumulator, frames: list[dict]) -> pd.DataFrame:
-    """Per matched (GT person, track) pair: frame, stamp_ns, person, track, err (m)."""
+    """Per matched (GT person, track) pair: frame, stamp_ns, person, track, err (m) and
+    ray_offset (m, ray_offset())."""
     ev = acc.mot_events.reset_index()
     ev = ev[ev["Type"].isin(["MATCH", "SWITCH"])]
-    stamp = {f["frame"]: f["stamp_ns"] for f in frames}
+    by_frame = {f["frame"]: f for f in frames}
+    ray = [ray_offset(by_frame[i], o, h) if "robot_xy" in by_frame[i] else float("nan")
+           for i, o, h in zip(ev["FrameId"], ev["OId"], ev["HId"])]
     return pd.DataFrame(dict(frame=ev["FrameId"].to_numpy(int),
-                             stamp_ns=[stamp[i] for i in ev["FrameId"]],
+                             stamp_ns=[by_frame[i]["stamp_ns"] for i in ev["FrameId"]],
                              person=ev["OId"].to_numpy(), track=ev["HId"].to_numpy(),
-                             err=ev["D"].to_numpy(float)))
+                             err=ev["D"].to_numpy(float), ray_offset=np.array(ray, float)))
 
 
 # ---------------------------------------------------------------- HOTA (TrackEval)
@@ -282,6 +343,7 @@ def evaluate(run, pgt: gtmod.PersonsGT | None, isr: pd.DataFrame | None, states=
         acc = accumulate(frames, max_d)
         errs = matched_errors(acc, frames)
         out["per_person_error"] = error_stats(errs["err"])
+        out["ray_offset"] = error_stats(errs["ray_offset"])
         out["dont_care_tracks"] = int(sum(f["dont_care"] for f in frames))
         out["_acc"], out["_mot_frames"], out["_matched"] = acc, frames, errs
         out["_hota_data"] = hota_data(frames, max_d)

@@ -10,9 +10,10 @@
 namespace pdt {
 
 HaarRequest makeHaarRequest(uint64_t frame_id, const cv::Mat& bgr,
-                            const std::vector<cv::Rect>& regions) {
+                            const std::vector<cv::Rect>& regions, double stamp) {
   HaarRequest request;
   request.frame_id = frame_id;
+  request.stamp = stamp;
   const cv::Rect bounds(0, 0, bgr.cols, bgr.rows);
   for (const cv::Rect& r : regions) {
     const cv::Rect clipped = r & bounds;
@@ -98,6 +99,7 @@ HaarResult HaarFallback::run(const HaarRequest& request) {
   const auto t0 = std::chrono::steady_clock::now();
   HaarResult result;
   result.frame_id = request.frame_id;
+  result.stamp = request.stamp;
   result.detections = detect_(request);
   result.elapsed_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
@@ -133,6 +135,7 @@ void HaarFallback::workerLoop() {
     } catch (const std::exception&) {
       // A failing cascade must not kill the thread; this frame simply gets no fallback.
       result.frame_id = request.frame_id;
+      result.stamp = request.stamp;
     }
     lock.lock();
     result_ = std::move(result);
@@ -146,12 +149,11 @@ std::optional<HaarResult> HaarFallback::poll() {
   return out;
 }
 
-std::optional<HaarResult> HaarFallback::pollFresh(uint64_t frame_id) {
+std::optional<HaarResult> HaarFallback::pollFresh(uint64_t frame_id, double stamp) {
   std::optional<HaarResult> r = poll();
-  if (!r || r->frame_id > frame_id) return std::nullopt;  // none, or from a reset stream
-  if (frame_id - r->frame_id > static_cast<uint64_t>(std::max(0, params_.max_latency_frames))) {
-    return std::nullopt;
-  }
+  // None, or from a reset stream (frame ids and stamps start again lower).
+  if (!r || r->frame_id > frame_id || r->stamp > stamp) return std::nullopt;
+  if (!(stamp - r->stamp <= params_.max_latency)) return std::nullopt;
   return r;
 }
 

@@ -101,9 +101,12 @@ PersonDetection PersonDetector::makeDetection(DetectorLayer layer, double confid
   d.confidence = confidence;
   d.position_camera = p_cam;
   const FloorEstimate& floor = floor_;
+  // The camera sees the body's front: the centre is about half a body depth farther along
+  // the ray than the visible surface's centroid.
+  const Eigen::Vector3f centre = p_cam + params_.body_half_depth * p_cam.normalized();
   const Eigen::Vector3f ground =
-      floor.valid() ? Eigen::Vector3f(p_cam - floor.plane.height(p_cam) * floor.plane.normal)
-                    : p_cam;
+      floor.valid() ? Eigen::Vector3f(centre - floor.plane.height(centre) * floor.plane.normal)
+                    : centre;
   d.position_base = T_base_camera_ * ground;
   d.position_base.z() = 0.0f;
   d.covariance.topLeftCorner<2, 2>() =
@@ -112,6 +115,15 @@ PersonDetection PersonDetector::makeDetection(DetectorLayer layer, double confid
   d.bbox = bbox;
   d.blob = blob;
   return d;
+}
+
+void PersonDetector::setBlobSize(PersonDetection& d, const Blob& b) const {
+  // With a floor, the top's height is the stature (feet hidden by furniture do not shrink
+  // it); without one, the blob's vertical extent is all there is.
+  const bool top_known = std::isfinite(b.top_height);
+  d.extent = top_known && b.top_height < params_.seated_max_top ? BodyExtent::kSeated
+                                                                 : BodyExtent::kFullBody;
+  d.size = BodySize{b.width, top_known ? b.top_height : b.height};
 }
 
 std::vector<cv::Rect> PersonDetector::haarRegions(const PersonDetectionResult& res) const {
@@ -135,18 +147,18 @@ std::vector<cv::Rect> PersonDetector::haarRegions(const PersonDetectionResult& r
 }
 
 void PersonDetector::haarLayer(const cv::Mat& bgr, const cv::Mat& depth,
-                               const CameraIntrinsics& k, uint64_t frame_id,
+                               const CameraIntrinsics& k, uint64_t frame_id, double stamp,
                                std::vector<PersonDetection>& found, PersonDetectionResult& out) {
   const bool hog_found = !found.empty();
   if (!hog_found) {
     const std::vector<cv::Rect> regions = haarRegions(out);
     if (!regions.empty()) {
-      haar_->submit(makeHaarRequest(frame_id, bgr, regions));
+      haar_->submit(makeHaarRequest(frame_id, bgr, regions, stamp));
       out.haar_requested = true;
     }
   }
   // Polled every frame so that a stale result never outlives the frame it was for.
-  const auto res = haar_->pollFresh(frame_id);
+  const auto res = haar_->pollFresh(frame_id, stamp);
   if (!res || hog_found) return;
   out.haar_frame = res->frame_id;
   for (const HaarDetection& d : res->detections) {
@@ -157,6 +169,8 @@ void PersonDetector::haarLayer(const cv::Mat& bgr, const cv::Mat& depth,
     const Eigen::Vector3f p =
         k.backProject(d.rect.x + 0.5f * d.rect.width, d.rect.y + 0.5f * d.rect.height, *z);
     found.push_back(makeDetection(DetectorLayer::kHaar, d.neighbours, p, d.rect, -1));
+    found.back().extent = BodyExtent::kUpperBody;
+    found.back().size = BodySize{width_m, d.rect.height * *z / k.fy};
   }
 }
 
@@ -170,6 +184,9 @@ void PersonDetector::headShouldersLayer(const cv::Mat& depth, const CameraIntrin
     if (hs.person) {
       found.push_back(
           makeDetection(DetectorLayer::kHeadShoulders, hs.ratio, b.centroid, b.bbox, index));
+      // Head and shoulders of a close person: the legs (and the height) are out of view.
+      found.back().extent = BodyExtent::kUpperBody;
+      found.back().size = BodySize{b.width, NAN};
     }
   };
   for (size_t i = 0; i < out.blobs.accepted.size(); ++i) {
@@ -235,7 +252,7 @@ PersonDetectionResult PersonDetector::detect(
   BlobFilterResult blobs = filterBlobs(seg_, params_.filter);
   const double t_filter = msSince(t0);
   PersonDetectionResult out =
-      classify(bgr, depth, k, T_base_camera, seg_.floor, std::move(blobs), frame_id);
+      classify(bgr, depth, k, T_base_camera, seg_.floor, std::move(blobs), frame_id, stamp);
   out.floor_status = seg_.floor_status;
   out.timings.segmentation = t_seg;
   out.timings.filter = t_filter;
@@ -246,7 +263,7 @@ PersonDetectionResult PersonDetector::detect(
 PersonDetectionResult PersonDetector::classify(
     const cv::Mat& bgr, const cv::Mat& depth, const CameraIntrinsics& k,
     const std::optional<Eigen::Isometry3f>& T_base_camera, const FloorEstimate& floor,
-    BlobFilterResult blobs, uint64_t frame_id) {
+    BlobFilterResult blobs, uint64_t frame_id, double stamp) {
   checkImages(bgr, depth);
   const auto t_start = Clock::now();
   PersonDetectionResult out;
@@ -270,12 +287,13 @@ PersonDetectionResult PersonDetector::classify(
     if (out.hog.back().person) {
       found.push_back(makeDetection(DetectorLayer::kHog, out.hog.back().score, b.centroid, b.bbox,
                                     static_cast<int>(i)));
+      setBlobSize(found.back(), b);
     }
   }
   out.timings.hog = msSince(t0);
 
   t0 = Clock::now();
-  if (haar_) haarLayer(bgr, depth, k, frame_id, found, out);
+  if (haar_) haarLayer(bgr, depth, k, frame_id, stamp, found, out);
   out.timings.haar = msSince(t0);
   headShouldersLayer(depth, k, found, out);
 
@@ -285,6 +303,7 @@ PersonDetectionResult PersonDetector::classify(
       const Blob& b = out.blobs.accepted[i];
       found.push_back(makeDetection(DetectorLayer::kDepth, out.hog[i].score, b.centroid, b.bbox,
                                     static_cast<int>(i)));
+      setBlobSize(found.back(), b);
     }
   }
   out.persons = suppress(std::move(found));

@@ -15,8 +15,9 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 // Sizes gate both modes: a blob of clearly different size is another object (sec. 3.3).
 bool sizeCompatible(const Track& t, const Detection& d, double gate, double* penalty) {
   double sum = 0.0;
-  for (const double diff : {relativeSizeDifference(t.width, d.width),
-                            relativeSizeDifference(t.height, d.height)}) {
+  const BodySize& s = t.size(d.extent);
+  for (const double diff : {relativeSizeDifference(s.width, d.width),
+                            relativeSizeDifference(s.height, d.height)}) {
     if (std::isnan(diff)) continue;
     if (diff > gate) return false;
     sum += (diff / gate) * (diff / gate);

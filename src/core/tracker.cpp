@@ -164,8 +164,8 @@ void Tracker::updateMatched(Track& t, const Detection& d, double time) {
   t.last_hit = time;
   t.unseen_in_view = 0.0;
   t.hit_history = (t.hit_history << 1) | 1u;
-  blendSize(t.width, d.width, a.model_rate);
-  blendSize(t.height, d.height, a.model_rate);
+  blendSize(t.size(d.extent).width, d.width, a.model_rate);
+  blendSize(t.size(d.extent).height, d.height, a.model_rate);
   blendHistogram(t.histogram, d.histogram, a.model_rate);
   const LifecycleParams& l = params_.lifecycle;
   if (t.isConfirmed() || hitsInWindow(t, l.confirm_window) >= l.confirm_hits) {
@@ -214,8 +214,8 @@ void Tracker::createTracks(const std::vector<Detection>& dets,
     t.hit_history = 1u;
     t.matched = true;
     t.in_view = params_.fov.contains(dets[j].position);
-    t.width = dets[j].width;
-    t.height = dets[j].height;
+    blendSize(t.size(dets[j].extent).width, dets[j].width, 1.0);
+    blendSize(t.size(dets[j].extent).height, dets[j].height, 1.0);
     blendHistogram(t.histogram, dets[j].histogram, 1.0);
     if (params_.lifecycle.confirm_hits <= 1) t.state = TrackState::kConfirmed;
     tracks_.push_back(t);

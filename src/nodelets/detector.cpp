@@ -99,7 +99,8 @@ class DetectorNodelet : public nodelet::Nodelet {
     }
     const PersonDetectionResult result = detector_->classify(
         bgr->image, metric_, camera_.intrinsics(depth->width, depth->height),
-        camera_.mounting(depth->header), floorFromMsg(*accepted), std::move(blobs), ++frame_);
+        camera_.mounting(depth->header), floorFromMsg(*accepted), std::move(blobs), ++frame_,
+        depth->header.stamp.toSec());
 
     auto out = boost::make_shared<DetectedPersonArray>();
     out->header.stamp = depth->header.stamp;

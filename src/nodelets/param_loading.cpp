@@ -192,7 +192,7 @@ PersonDetectorParams loadPersonDetectorParams(const ParamReader& r) {
   r.get("hog/search_strides", p.hog.search_strides);
   r.get("haar/cascade_path", p.haar.cascade_path);
   r.get("haar/asynchronous", p.haar.asynchronous);
-  r.get("haar/max_latency_frames", p.haar.max_latency_frames);
+  r.get("haar/max_latency", p.haar.max_latency);
   r.get("haar/scale_factor", p.haar.scale_factor);
   r.get("haar/min_neighbors", p.haar.min_neighbors);
   r.get("haar/max_region_side", p.haar.max_region_side);
@@ -210,6 +210,8 @@ PersonDetectorParams loadPersonDetectorParams(const ParamReader& r) {
   r.get("head_dropout_min_top", p.head_dropout_min_top);
   r.get("head_dropout_margin", p.head_dropout_margin);
   r.get("unverified_floor_retry", p.unverified_floor_retry);
+  r.get("seated_max_top", p.seated_max_top);
+  r.get("body_half_depth", p.body_half_depth);
   r.get("unverified_floor_margin", p.unverified_floor_margin);
   HeadShouldersParams& hs = p.head_shoulders;
   r.get("head_shoulders/enabled", hs.enabled);

@@ -85,6 +85,9 @@ DetectedPerson detectionToMsg(const PersonDetection& d, uint32_t detection_id) {
   m.bbox_y = static_cast<uint32_t>(std::max(0, d.bbox.y));
   m.bbox_width = static_cast<uint32_t>(std::max(0, d.bbox.width));
   m.bbox_height = static_cast<uint32_t>(std::max(0, d.bbox.height));
+  m.extent = static_cast<uint8_t>(d.extent);
+  m.body_width = static_cast<float>(d.size.width);
+  m.body_height = static_cast<float>(d.size.height);
   if (!d.appearance.empty() && d.appearance.type() == CV_32F && d.appearance.isContinuous()) {
     const float* h = d.appearance.ptr<float>();
     m.appearance.assign(h, h + d.appearance.total());

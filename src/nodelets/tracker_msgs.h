@@ -1,6 +1,7 @@
 // Message conversions of the pdt/Tracker nodelet (ROS side only; the core stays ROS-free).
 #pragma once
 
+#include <boost/make_shared.hpp>
 #include <geometry_msgs/Quaternion.h>
 #include <std_msgs/Header.h>
 #include <visualization_msgs/MarkerArray.h>
@@ -30,6 +31,14 @@ inline geometry_msgs::Quaternion quaternionOfYaw(double yaw) {
   return q;
 }
 
+inline Detection withAppearance(Detection d, const DetectedPerson& m) {
+  // 8x8 hue-saturation, as the detector computes it; anything else means "no cue".
+  if (m.appearance.size() == 64) {
+    d.histogram = cv::Mat(8, 8, CV_32F, const_cast<float*>(m.appearance.data())).clone();
+  }
+  return d;
+}
+
 inline Detection toDetection(const DetectedPerson& m, double camera_fx) {
   Detection d;
   d.position = Eigen::Vector2d(m.position.x, m.position.y);
@@ -39,17 +48,22 @@ inline Detection toDetection(const DetectedPerson& m, double camera_fx) {
   if (C.allFinite() && C(0, 0) > 0.0 && C(1, 1) > 0.0 && C(0, 0) < 9999.0 && C(1, 1) < 9999.0) {
     d.covariance = C;  // an unset dimension (> 9999) falls back to the sensor model
   }
+  if (m.extent < kBodyExtents) d.extent = static_cast<BodyExtent>(m.extent);
+  const auto metric = [](float v) { return std::isfinite(v) && v > 0.0f; };
+  if (metric(m.body_width) || metric(m.body_height)) {
+    if (metric(m.body_width)) d.width = m.body_width;
+    if (metric(m.body_height)) d.height = m.body_height;
+    return withAppearance(d, m);
+  }
+  // A detector that sent no metric size: the box at the body's depth.
   const double z = m.position_camera.z;
   if (std::isfinite(z) && z > 0.0 && camera_fx > 0.0) {
     if (m.bbox_width > 0) d.width = m.bbox_width * z / camera_fx;
     if (m.bbox_height > 0) d.height = m.bbox_height * z / camera_fx;
   }
-  // 8x8 hue-saturation, as the detector computes it; anything else means "no cue".
-  if (m.appearance.size() == 64) {
-    d.histogram = cv::Mat(8, 8, CV_32F, const_cast<float*>(m.appearance.data())).clone();
-  }
-  return d;
+  return withAppearance(d, m);
 }
+
 
 inline void fillTrackedPerson(TrackedPerson& out, const Track& t, const Eigen::Vector4d& x,
                             const Eigen::Matrix4d& P, double now) {

@@ -2,6 +2,7 @@
 
 #include <vector>
 
+#include "engaged_track.h"
 #include "tracker_msgs.h"
 
 namespace pdt {
@@ -15,7 +16,7 @@ FrameOutcome TrackingSession::process(const DetectedPersonArray& msg, const Odom
   if (tracker_->hasTime() && t <= tracker_->lastTime()) {
     if (tracker_->lastTime() - t <= options_.reset_backwards_time) return FrameOutcome::kOutOfOrder;
     tracker_->reset();
-    last_estimate_id_ = 0;
+    engaged_id_ = 0;
     outcome = FrameOutcome::kReset;
   }
   if (!msg.header.frame_id.empty() && msg.header.frame_id != options_.base_frame) {
@@ -27,37 +28,32 @@ FrameOutcome TrackingSession::process(const DetectedPersonArray& msg, const Odom
     dets.push_back(tracker_msgs::toDetection(d, options_.camera_fx));
   }
   tracker_->step(t, odom, dets);
+  // Here rather than in estimate(): engagement must follow every step, published or not.
+  engaged_id_ = engagedTrackId(tracker_->tracks(), engaged_id_);
   if (odom.valid) last_odom_ = odom.pose;
   return outcome;
 }
 
-MBOTpersonGTDataPtr TrackingSession::estimate(const std_msgs::Header& header) {
-  const Track* best = nullptr;
-  for (const Track& t : tracker_->tracks()) {
-    const bool usable = t.state == TrackState::kConfirmed ||
-                        (options_.estimate_includes_coasting && t.state == TrackState::kCoasting);
-    if (!usable) continue;
-    if (t.id == last_estimate_id_) {
-      best = &t;
-      break;
-    }
-    if (best == nullptr || t.hits > best->hits) best = &t;
-  }
+MBOTpersonGTDataPtr TrackingSession::estimate(const std_msgs::Header& header) const {
+  const Track* engaged = findTrack(tracker_->tracks(), engaged_id_);
+  const bool coasting_ok = options_.estimate_includes_coasting;
+  const bool report = engaged != nullptr &&
+                      (engaged->state == TrackState::kConfirmed ||
+                       (coasting_ok && engaged->state == TrackState::kCoasting));
   auto out = boost::make_shared<MBOTpersonGTData>();
   out->header = header;
   out->foundMBOT = true;
   out->poseMBOT.pose.position.x = last_odom_.x;
   out->poseMBOT.pose.position.y = last_odom_.y;
   out->poseMBOT.pose.orientation = tracker_msgs::quaternionOfYaw(last_odom_.yaw);
-  out->foundperson = best != nullptr;
+  out->foundperson = report;
   out->posePerson.pose.orientation.w = 1.0;
-  if (best != nullptr) {
-    last_estimate_id_ = best->id;
-    out->posePerson.pose.position.x = best->kf.x(0);
-    out->posePerson.pose.position.y = best->kf.x(1);
-    out->posePerson.covariance[0] = best->kf.P(0, 0);
-    out->posePerson.covariance[1] = out->posePerson.covariance[6] = best->kf.P(0, 1);
-    out->posePerson.covariance[7] = best->kf.P(1, 1);
+  if (report) {
+    out->posePerson.pose.position.x = engaged->kf.x(0);
+    out->posePerson.pose.position.y = engaged->kf.x(1);
+    out->posePerson.covariance[0] = engaged->kf.P(0, 0);
+    out->posePerson.covariance[1] = out->posePerson.covariance[6] = engaged->kf.P(0, 1);
+    out->posePerson.covariance[7] = engaged->kf.P(1, 1);
   }
   return out;
 }

@@ -31,9 +31,14 @@ class TrackingSession {
   // One detection message with the odometry pose at its stamp (invalid = none).
   FrameOutcome process(const DetectedPersonArray& msg, const OdometryInput& odom);
 
-  // The previously reported track while it lasts (no flicker between people), else the
-  // confirmed (or coasting, if allowed) track with the most hits; posePerson in base_frame.
-  MBOTpersonGTDataPtr estimate(const std_msgs::Header& header);
+  // The engaged person (engaged_track.h: kept while the track exists, else the nearest
+  // confirmed track); posePerson in base_frame. foundperson is false while nobody is engaged
+  // or the engaged track coasts and estimate_includes_coasting is off: another person is
+  // not reported instead, since the robot is still engaged with the one it lost.
+  MBOTpersonGTDataPtr estimate(const std_msgs::Header& header) const;
+
+  // The engaged track's id, 0 = nobody (the runner writes it beside the estimate).
+  std::uint32_t engagedId() const { return engaged_id_; }
 
   const Tracker& tracker() const { return *tracker_; }
   const TrackerNodeOptions& options() const { return options_; }
@@ -42,7 +47,7 @@ class TrackingSession {
   std::unique_ptr<Tracker> tracker_;
   TrackerNodeOptions options_;
   Pose2D last_odom_;
-  std::uint32_t last_estimate_id_ = 0;
+  std::uint32_t engaged_id_ = 0;
 };
 
 }  // namespace pdt

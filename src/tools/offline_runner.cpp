@@ -49,7 +49,7 @@ void usage(std::FILE* f) {
   std::fprintf(f,
       "usage: pdt_offline BAG --out DIR [options]\n"
       "Runs pdt's detector and tracker over BAG frame by frame (no ROS master) and writes\n"
-      "DIR/{frames,detections,tracks,timings}.csv and run.json (doc/runner_output.md).\n\n"
+      "DIR/{frames,detections,tracks,timings,estimate}.csv and run.json (doc/runner_output.md).\n\n"
       "  --out DIR               output folder (required; created)\n"
       "  --variant V             integrated | seg_hog | haar | hog_full (default integrated)\n"
       "  --config-dir DIR        stage YAML files (default %s)\n"
@@ -303,6 +303,11 @@ int main(int argc, char** argv) {
       const pdt::Tracker& tracker = pipeline->session().tracker();
       const double now = frame.depth->header.stamp.toSec();
       writer->write(out->record, out->detections, tracker.tracks(), now);
+      if (out->record.tracked) {
+        const pdt::TrackingSession& session = pipeline->session();
+        writer->writeEstimate(out->record, *session.estimate(out->detections.header),
+                              session.engagedId());
+      }
       summary.addFrame(out->record, out->detections, tracker.tracks());
       if (!odom.valid) ++summary.notes["no odometry"];
       if (out->outcome == pdt::FrameOutcome::kOutOfOrder) ++summary.notes["out-of-order"];

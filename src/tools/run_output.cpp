@@ -80,10 +80,11 @@ RunWriter::RunWriter(const std::string& dir) : dir_(dir) {
   timings_ = open(dir_ + "/timings.csv",
                   "frame,stamp_ns,segmentation_ms,filter_ms,hog_ms,haar_ms,detector_ms,"
                   "tracker_ms,total_ms");
+  estimate_ = open(dir_ + "/estimate.csv", "frame,stamp_ns,found,track_id,x,y,var_x,var_y");
 }
 
 RunWriter::~RunWriter() {
-  for (std::FILE* f : {frames_, detections_, tracks_, timings_}) {
+  for (std::FILE* f : {frames_, detections_, tracks_, timings_, estimate_}) {
     if (f != nullptr) std::fclose(f);
   }
 }
@@ -125,6 +126,20 @@ void RunWriter::write(const FrameRecord& r, const DetectedPersonArray& dets,
   std::fprintf(timings_, "%llu,%llu,%s,%s,%s,%s,%.3f,%.3f,%.3f\n", f, ns,
                cell(s.segmentation).c_str(), cell(s.filter).c_str(), cell(s.hog).c_str(),
                cell(s.haar).c_str(), s.detector, s.tracker, s.total);
+}
+
+void RunWriter::writeEstimate(const FrameRecord& r, const MBOTpersonGTData& e,
+                              std::uint32_t engaged_id) {
+  std::fprintf(estimate_, "%llu,%llu,%d,", static_cast<unsigned long long>(r.frame),
+               static_cast<unsigned long long>(r.stamp_ns), e.foundperson ? 1 : 0);
+  std::fprintf(estimate_, "%s,", engaged_id != 0 ? std::to_string(engaged_id).c_str() : "");
+  if (e.foundperson) {
+    const auto& p = e.posePerson;
+    std::fprintf(estimate_, "%.4f,%.4f,%.6g,%.6g\n", p.pose.position.x, p.pose.position.y,
+                 p.covariance[0], p.covariance[7]);
+  } else {
+    std::fprintf(estimate_, ",,,\n");
+  }
 }
 
 std::string jsonString(const std::string& s) {

@@ -1,5 +1,5 @@
 // The offline runner's output folder (doc/runner_output.md; read by scripts/pdt_eval/runner.py):
-// frames.csv, detections.csv, tracks.csv, timings.csv and run.json.
+// frames.csv, detections.csv, tracks.csv, timings.csv, estimate.csv and run.json.
 #pragma once
 
 #include <cstdint>
@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "pdt/DetectedPersonArray.h"
+#include "pdt/MBOTpersonGTData.h"
 #include "pdt/core/floor_tracker.h"
 #include "pdt/core/tracker.h"
 
@@ -41,6 +42,10 @@ class RunWriter {
 
   void write(const FrameRecord& rec, const DetectedPersonArray& dets,
              const std::vector<Track>& tracks, double now);
+  // estimate.csv: the frame's /mbot_person_estimated_data and the engaged track (0 = none),
+  // so the evaluation scores what the robot was told, not a re-derivation from tracks.csv.
+  void writeEstimate(const FrameRecord& rec, const MBOTpersonGTData& estimate,
+                     std::uint32_t engaged_id);
   // run.json: `fields` are ready JSON values (use jsonString for strings), in this order.
   void writeRunJson(const std::vector<std::pair<std::string, std::string>>& fields) const;
 
@@ -50,6 +55,7 @@ class RunWriter {
   std::FILE* detections_ = nullptr;
   std::FILE* tracks_ = nullptr;
   std::FILE* timings_ = nullptr;
+  std::FILE* estimate_ = nullptr;
 };
 
 std::string jsonString(const std::string& s);

@@ -111,20 +111,31 @@ TEST(HaarFallback, SlowRequestNeitherBlocksSubmitNorQueuesStaleFrames) {
   EXPECT_EQ(processed, (std::vector<uint64_t>{1u, 4u}));
 }
 
-TEST(HaarFallback, SynchronousModeAndLatencyWindow) {
+// Freshness is stamp time: at 15 Hz a result one frame old is used, two frames old is not;
+// at 30 Hz (frames 33 ms apart) a result two frames old is still within 0.1 s.
+TEST(HaarFallback, SynchronousModeAndLatencyWindowInTime) {
   pdt::HaarParams p;
   p.asynchronous = false;
-  p.max_latency_frames = 1;
+  p.max_latency = 0.1;
   pdt::HaarFallback f(p, tagFrame);
-  f.submit(request(3));
-  EXPECT_FALSE(f.pollFresh(5).has_value());  // two frames old: dropped
-  EXPECT_FALSE(f.poll().has_value());        // and gone
-  f.submit(request(4));
-  const auto r = f.pollFresh(5);  // one frame old: used
+  const auto at = [](uint64_t frame, double stamp) {
+    auto r = request(frame);
+    r.stamp = stamp;
+    return r;
+  };
+  f.submit(at(3, 3 / 15.0));
+  EXPECT_FALSE(f.pollFresh(5, 5 / 15.0).has_value());  // 133 ms old: dropped
+  EXPECT_FALSE(f.poll().has_value());                  // and gone
+  f.submit(at(4, 4 / 15.0));
+  const auto r = f.pollFresh(5, 5 / 15.0);  // 67 ms old: used
   ASSERT_TRUE(r.has_value());
   EXPECT_EQ(r->frame_id, 4u);
-  f.submit(request(5));
-  ASSERT_TRUE(f.pollFresh(5).has_value());  // same frame (synchronous use)
+  f.submit(at(5, 5 / 15.0));
+  ASSERT_TRUE(f.pollFresh(5, 5 / 15.0).has_value());  // same frame (synchronous use)
+  f.submit(at(10, 10 / 30.0));
+  EXPECT_TRUE(f.pollFresh(12, 12 / 30.0).has_value());  // 2 frames at 30 Hz = 67 ms: used
+  f.submit(at(20, 2.0));
+  EXPECT_FALSE(f.pollFresh(21, 1.0).has_value());  // stamps went back (a reset stream)
 }
 
 }  // namespace

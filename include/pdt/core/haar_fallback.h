@@ -23,7 +23,10 @@ struct HaarParams {
   // From Debian's opencv-data (Kruppa et al. upper-body cascade, 22x18 window).
   std::string cascade_path = "/usr/share/opencv4/haarcascades/haarcascade_upperbody.xml";
   bool asynchronous = true;      // false: run in the caller's thread (offline evaluation)
-  int max_latency_frames = 1;    // a result of frame f is used up to frame f + this (default 1)
+  // A result is used while its frame is at most this much older than the current one, in
+  // stamp time, not frames: a camera at 30 Hz or one that drops frames keeps the same
+  // staleness bound (default 0.1 s: one frame at 15 Hz plus jitter).
+  double max_latency = 0.1;      // s
   double scale_factor = 1.1;     // cascade pyramid step (default 1.1)
   int min_neighbors = 3;         // merged raw hits needed for a detection (default 3)
   int max_region_side = 200;     // px: larger regions are downscaled to this first (default 200)
@@ -43,11 +46,13 @@ struct HaarRegion {
 
 struct HaarRequest {
   uint64_t frame_id = 0;
+  double stamp = 0.0;  // s, the frame's time
   std::vector<HaarRegion> regions;
 };
 
 struct HaarResult {
   uint64_t frame_id = 0;
+  double stamp = 0.0;  // s, of the request's frame
   std::vector<HaarDetection> detections;
   double elapsed_ms = 0.0;  // worker time spent on this request
 };
@@ -56,7 +61,7 @@ using HaarDetectFn = std::function<std::vector<HaarDetection>(const HaarRequest&
 
 // Crops `regions` (clipped to the image, empty ones dropped) from `bgr` into a request.
 HaarRequest makeHaarRequest(uint64_t frame_id, const cv::Mat& bgr,
-                            const std::vector<cv::Rect>& regions);
+                            const std::vector<cv::Rect>& regions, double stamp = 0.0);
 
 // The cascade itself. Throws std::runtime_error naming the path if it cannot be loaded.
 class HaarCascadeDetector {
@@ -83,9 +88,9 @@ class HaarFallback {
   void submit(HaarRequest request);
   // The newest finished result not yet taken, if any.
   std::optional<HaarResult> poll();
-  // poll(), keeping the result only if it belongs to a frame in
-  // [frame_id - max_latency_frames, frame_id]; older results are dropped.
-  std::optional<HaarResult> pollFresh(uint64_t frame_id);
+  // poll(), keeping the result only if its frame is not after `frame_id` and its stamp is
+  // in [stamp - max_latency, stamp]; older results (and ones from a reset stream) are dropped.
+  std::optional<HaarResult> pollFresh(uint64_t frame_id, double stamp);
 
   uint64_t droppedRequests() const;
   bool asynchronous() const { return params_.asynchronous; }

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "pdt/core/blob_filter.h"
+#include "pdt/core/body_extent.h"
 #include "pdt/core/camera.h"
 #include "pdt/core/haar_fallback.h"
 #include "pdt/core/head_shoulders.h"
@@ -60,6 +61,15 @@ struct PersonDetectorParams {
   int haar_max_regions = 4;           // nearest regions first (default 4)
   float haar_min_width_m = 0.25f;     // metric width limits of a Haar upper body (0.25)
   float haar_max_width_m = 1.1f;      // m (default 1.1)
+  // A body whose top is lower than this above the floor is seated (a standing adult's head
+  // is 1.5-1.9 m high, a seated one's 1.0-1.45 m; blob_filter.yaml's min_top_height), m
+  // (default 1.45; 0 = never). It sets the detection's body extent, so sizes compare like
+  // with like.
+  float seated_max_top = 1.45f;
+  // The ground point is taken below the body's centre, this far behind the visible
+  // surface's centroid along the viewing ray (adult chest depth 0.20-0.25 m, so about half
+  // of it; default 0.10 m). position_camera stays the measured centroid.
+  float body_half_depth = 0.10f;  // m
   // Non-maximum suppression: two detections closer than this on the floor are one person.
   float nms_ground_distance = 0.35f;  // m (default 0.35)
   MeasurementNoise noise;             // R of the reported ground point (sensor_model.h)
@@ -74,10 +84,16 @@ struct PersonDetection {
   DetectorLayer layer = DetectorLayer::kHog;
   double confidence = 0.0;  // HOG: SVM margin; Haar: merged neighbour count; head-shoulders:
                             // shoulder / head width
-  Eigen::Vector3f position_camera = Eigen::Vector3f::Zero();  // body centroid, optical frame
-  Eigen::Vector3f position_base = Eigen::Vector3f::Zero();    // ground point, base_link
+  // The visible surface's centroid, optical frame (what the camera measured).
+  Eigen::Vector3f position_camera = Eigen::Vector3f::Zero();
+  // The ground point below the body's centre (body_half_depth behind the centroid), base_link.
+  Eigen::Vector3f position_base = Eigen::Vector3f::Zero();
   Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();       // of position_base, m^2; z unset
   cv::Rect bbox;     // full-image pixels
+  // The metric body size and which part of the body it measures (body_extent.h): the blob's
+  // extent for HOG, depth and head-and-shoulders detections, the box at its depth for Haar.
+  BodyExtent extent = BodyExtent::kFullBody;
+  BodySize size;
   int blob = -1;     // index into PersonDetectionResult::blobs.accepted; -1 for Haar
   cv::Mat appearance;  // torso histogram (8x8 CV_32F, L1 = 1); empty = none (see params)
 };
@@ -121,12 +137,13 @@ class PersonDetector {
   // The classifier layers alone (HOG, Haar fallback, NMS) on blobs that a blob filter has
   // already produced for this frame with `floor`: the nodelet graph's detector stage, where
   // segmentation and filtering run in their own nodelets. detect() = segment + filter +
-  // classify. Timings for segmentation and filter are left 0.
+  // classify. Timings for segmentation and filter are left 0. `stamp` (s) bounds the age of
+  // an asynchronous Haar result (HaarParams::max_latency).
   PersonDetectionResult classify(const cv::Mat& bgr, const cv::Mat& depth,
                                  const CameraIntrinsics& intrinsics,
                                  const std::optional<Eigen::Isometry3f>& T_base_camera,
                                  const FloorEstimate& floor, BlobFilterResult blobs,
-                                 uint64_t frame_id);
+                                 uint64_t frame_id, double stamp);
 
   const PersonDetectorParams& params() const { return params_; }
 
@@ -134,6 +151,7 @@ class PersonDetector {
   PersonDetection makeDetection(DetectorLayer layer, double confidence,
                                 const Eigen::Vector3f& p_cam, const cv::Rect& bbox,
                                 int blob) const;
+  void setBlobSize(PersonDetection& d, const Blob& b) const;
   // Regions the fallback looks at: accepted blobs HOG turned down, then rejected blobs that
   // may hide a person, nearest first, within haar_max_depth, at most haar_max_regions.
   std::vector<cv::Rect> haarRegions(const PersonDetectionResult& res) const;
@@ -141,7 +159,7 @@ class PersonDetector {
                           std::vector<PersonDetection>& found,
                           const PersonDetectionResult& out) const;
   void haarLayer(const cv::Mat& bgr, const cv::Mat& depth, const CameraIntrinsics& k,
-                 uint64_t frame_id, std::vector<PersonDetection>& found,
+                 uint64_t frame_id, double stamp, std::vector<PersonDetection>& found,
                  PersonDetectionResult& out);
   // HOG on an accepted blob, with the second-chance windows (head dropout, unverified floor).
   HogHit classifyBlob(const cv::Mat& bgr, const cv::Mat& depth, const CameraIntrinsics& k,

@@ -7,6 +7,7 @@
 #include <optional>
 #include <opencv2/core.hpp>
 
+#include "pdt/core/body_extent.h"
 #include "pdt/core/kalman_track.h"
 
 namespace pdt {
@@ -17,6 +18,7 @@ struct Detection {
   std::optional<Eigen::Matrix2d> covariance;
   double width = NAN;   // metric body width, m; NaN = unknown (no size cue)
   double height = NAN;  // metric body height, m; NaN = unknown
+  BodyExtent extent = BodyExtent::kFullBody;  // what width and height measure
   // Torso colour histogram (CV_32F, e.g. 8x8 hue-saturation); empty = no appearance cue.
   cv::Mat histogram;
 };
@@ -40,8 +42,11 @@ struct Track {
   std::uint32_t hit_history = 0;  // bit k set = hit k frames ago
   bool matched = false;        // updated by a detection in the current frame
   bool in_view = true;         // predicted position inside the camera FOV (with margin)
-  double width = NAN;          // running average of the matched detections' sizes, m
-  double height = NAN;
+  // Running averages of the matched detections' sizes, one per body extent (a track HOG
+  // started keeps its full-body size while Haar updates it with upper bodies).
+  std::array<BodySize, kBodyExtents> sizes;
+  const BodySize& size(BodyExtent e) const { return sizes[static_cast<int>(e)]; }
+  BodySize& size(BodyExtent e) { return sizes[static_cast<int>(e)]; }
   cv::Mat histogram;           // running average of the matched detections' histograms
 
   double age(double now) const { return now - created; }

@@ -1,0 +1,80 @@
+// Body extent end to end: the detector's metric size and extent survive the message, and the
+// shipped tracker (config/tracker.yaml) lets a Haar upper body update the track HOG started.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "../../src/nodelets/ros_conversions.h"
+#include "../../src/nodelets/tracker_msgs.h"
+#include "shipped_config.h"
+
+namespace {
+
+pdt::PersonDetection detection(pdt::BodyExtent extent, double width, double height) {
+  pdt::PersonDetection d;
+  d.layer = extent == pdt::BodyExtent::kUpperBody ? pdt::DetectorLayer::kHaar
+                                                   : pdt::DetectorLayer::kHog;
+  d.position_camera = Eigen::Vector3f(0.0f, 0.0f, 2.5f);
+  d.position_base = Eigen::Vector3f(2.5f, 0.0f, 0.0f);
+  d.covariance = Eigen::Matrix3d::Identity() * 0.01;
+  d.bbox = cv::Rect(300, 100, 60, 150);  // pixel box: not what the tracker must use
+  d.extent = extent;
+  d.size = pdt::BodySize{width, height};
+  return d;
+}
+
+pdt::Detection viaMessage(const pdt::PersonDetection& d) {
+  return pdt::tracker_msgs::toDetection(pdt::detectionToMsg(d, 0),
+                                        pdt_test::shippedConfig().node.camera_fx);
+}
+
+TEST(BodyExtent, MetricSizeAndExtentSurviveTheMessage) {
+  const pdt::Detection d = viaMessage(detection(pdt::BodyExtent::kUpperBody, 0.55, 0.62));
+  EXPECT_EQ(d.extent, pdt::BodyExtent::kUpperBody);
+  EXPECT_NEAR(d.width, 0.55, 1e-6);
+  EXPECT_NEAR(d.height, 0.62, 1e-6);
+}
+
+TEST(BodyExtent, WithoutMetricSizeTheBoxAtItsDepthIsUsed) {
+  pdt::PersonDetection p = detection(pdt::BodyExtent::kFullBody, NAN, NAN);
+  const pdt::Detection d = viaMessage(p);
+  const double fx = pdt_test::shippedConfig().node.camera_fx;
+  EXPECT_NEAR(d.height, 150 * 2.5 / fx, 1e-6);
+}
+
+// 8 HOG frames start and confirm a track of a 1.75 m body; then HOG fails and Haar sees the
+// same person's upper body (0.6 m tall) for 20 frames at 15 Hz.
+std::vector<pdt::Track> hogThenHaar(pdt::BodyExtent haar_extent, std::uint32_t* first_id) {
+  pdt::Tracker tracker(pdt_test::shippedConfig().tracker);
+  double t = 0.0;
+  for (int i = 0; i < 8; ++i, t += 1.0 / 15) {
+    tracker.step(t, {}, {viaMessage(detection(pdt::BodyExtent::kFullBody, 0.5, 1.75))});
+  }
+  EXPECT_EQ(tracker.tracks().size(), 1u);
+  *first_id = tracker.tracks().front().id;
+  for (int i = 0; i < 20; ++i, t += 1.0 / 15) {
+    tracker.step(t, {}, {viaMessage(detection(haar_extent, 0.55, 0.6))});
+  }
+  return tracker.tracks();
+}
+
+TEST(BodyExtent, HaarUpperBodyUpdatesTheTrackHogStarted) {
+  std::uint32_t id = 0;
+  const auto tracks = hogThenHaar(pdt::BodyExtent::kUpperBody, &id);
+  ASSERT_EQ(tracks.size(), 1u);
+  EXPECT_EQ(tracks.front().id, id);
+  EXPECT_EQ(tracks.front().state, pdt::TrackState::kConfirmed);
+  EXPECT_TRUE(tracks.front().matched);
+  EXPECT_NEAR(tracks.front().size(pdt::BodyExtent::kFullBody).height, 1.75, 1e-6);
+}
+
+// The control: the same upper bodies taken for full bodies fail the size gate (the bug).
+TEST(BodyExtent, UpperBodyTakenForAFullBodyFailsTheSizeGate) {
+  std::uint32_t id = 0;
+  const auto tracks = hogThenHaar(pdt::BodyExtent::kFullBody, &id);
+  bool hog_track_matched = false;
+  for (const pdt::Track& t : tracks) hog_track_matched |= t.id == id && t.matched;
+  EXPECT_FALSE(hog_track_matched);
+}
+
+}  // namespace

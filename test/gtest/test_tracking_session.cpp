@@ -1,0 +1,178 @@
+// /mbot_person_estimated_data follows the engaged person (issue 9): the nearest confirmed
+// track at start, kept through a crossing although another person has more hits and passes
+// nearer, and on deletion the nearest remaining confirmed track, not the one with most hits.
+// TrackingSession is driven directly with detection messages, no master.
+#include <gtest/gtest.h>
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+#include "../../src/nodelets/engaged_track.h"
+#include "../../src/nodelets/tracking_session.h"
+
+namespace {
+
+using pdt::DetectedPersonArray;
+using pdt::Track;
+using pdt::TrackingSession;
+using pdt::TrackState;
+
+constexpr double kDt = 1.0 / 30.0;
+
+DetectedPersonArray frameAt(double t, const std::vector<Eigen::Vector2d>& people) {
+  DetectedPersonArray msg;
+  msg.header.stamp.fromSec(t);
+  msg.header.frame_id = "base_link";
+  for (const Eigen::Vector2d& p : people) {
+    pdt::DetectedPerson d;
+    d.position.x = p.x();
+    d.position.y = p.y();
+    d.body_width = 0.5f;  // metric size, so no box or camera depth is needed
+    d.body_height = 1.7f;
+    msg.detections.push_back(d);
+  }
+  return msg;
+}
+
+// The id of the track nearest `p` (each person's true position), 0 if none within 0.5 m.
+std::uint32_t idNear(const TrackingSession& s, const Eigen::Vector2d& p) {
+  for (const Track& t : s.tracker().tracks()) {
+    if ((t.kf.position() - p).norm() < 0.5) return t.id;
+  }
+  return 0;
+}
+
+int hitsOf(const TrackingSession& s, std::uint32_t id) {
+  const Track* t = pdt::findTrack(s.tracker().tracks(), id);
+  return t != nullptr ? t->hits : -1;
+}
+
+Eigen::Vector2d lerp(const Eigen::Vector2d& a, const Eigen::Vector2d& b, double f) {
+  return a + (b - a) * f;
+}
+
+// Two sessions on the same frames: estimate_includes_coasting on (the default) and off.
+struct Sessions {
+  TrackingSession with_coasting{pdt::TrackerParams(), pdt::TrackerNodeOptions()};
+  TrackingSession without_coasting{pdt::TrackerParams(), [] {
+    pdt::TrackerNodeOptions o;
+    o.estimate_includes_coasting = false;
+    return o;
+  }()};
+  double t = 0.0;
+
+  void step(const std::vector<Eigen::Vector2d>& people) {
+    t += kDt;
+    pdt::OdometryInput odom;  // the robot stands still at the odom origin
+    odom.valid = true;
+    ASSERT_EQ(with_coasting.process(frameAt(t, people), odom), pdt::FrameOutcome::kStepped);
+    ASSERT_EQ(without_coasting.process(frameAt(t, people), odom), pdt::FrameOutcome::kStepped);
+  }
+};
+
+Eigen::Vector2d estimated(const TrackingSession& s, bool* found) {
+  const auto e = s.estimate(std_msgs::Header());
+  *found = e->foundperson;
+  return Eigen::Vector2d(e->posePerson.pose.position.x, e->posePerson.pose.position.y);
+}
+
+TEST(TrackingSession, EstimateKeepsTheEngagedPersonThroughACrossingThenTheNearestRemaining) {
+  const Eigen::Vector2d a(2.5, 0.6);                 // nearest at start, stands
+  const Eigen::Vector2d b0(5.0, -1.0), b1(1.5, -0.4);  // walks in, ends nearer than a
+  const Eigen::Vector2d c(6.0, 1.5);                 // farthest, seen every frame
+  Sessions s;
+  // a listed last: it gets the newest id, so neither creation order nor hits pick it.
+  for (int i = 0; i < 10; ++i) s.step({c, b0, a});
+  const std::uint32_t id_a = idNear(s.with_coasting, a);
+  const std::uint32_t id_b = idNear(s.with_coasting, b0);
+  const std::uint32_t id_c = idNear(s.with_coasting, c);
+  ASSERT_NE(id_a, 0u);
+  ASSERT_NE(id_b, 0u);
+  ASSERT_NE(id_c, 0u);
+  EXPECT_EQ(s.with_coasting.engagedId(), id_a) << "the nearest confirmed track at start";
+  EXPECT_EQ(s.without_coasting.engagedId(), idNear(s.without_coasting, a));
+
+  // b walks in front of a and ends 1 m nearer; a is missed every other frame (more hits for
+  // b), b in 5 frames (so c ends with the most hits of all).
+  const int walk = 60;
+  int a_missed = 0;
+  for (int i = 1; i <= walk; ++i) {
+    const Eigen::Vector2d b = lerp(b0, b1, static_cast<double>(i) / walk);
+    std::vector<Eigen::Vector2d> people{b, c};
+    if (i % 2 == 0) people.push_back(a);
+    if (i % 12 == 0) people.erase(people.begin());
+    s.step(people);
+    ASSERT_EQ(s.with_coasting.engagedId(), id_a) << "frame " << i << " of the crossing";
+    bool found = false;
+    const Eigen::Vector2d p = estimated(s.with_coasting, &found);
+    ASSERT_TRUE(found);
+    EXPECT_LT((p - a).norm(), 0.3) << "frame " << i;
+    // Coasting not reported: a's missed frames say "not found" instead of reporting b.
+    const Track* ta = pdt::findTrack(s.without_coasting.tracker().tracks(),
+                                     s.without_coasting.engagedId());
+    ASSERT_NE(ta, nullptr);
+    estimated(s.without_coasting, &found);
+    EXPECT_EQ(found, ta->state == TrackState::kConfirmed) << "frame " << i;
+    a_missed += ta->state == TrackState::kCoasting ? 1 : 0;
+  }
+  EXPECT_GT(a_missed, 0) << "a coasted at least once";
+  EXPECT_GT(hitsOf(s.with_coasting, id_b), hitsOf(s.with_coasting, id_a));
+  EXPECT_LT(b1.norm(), a.norm());
+
+  // a leaves the detections and is deleted (confirmed_timeout in view); until then the
+  // engaged id stays a's. Then b (nearest) is engaged, although c has more hits.
+  bool deleted = false;
+  for (int i = 0; i < 120 && !deleted; ++i) {
+    s.step({b1, c});
+    deleted = pdt::findTrack(s.with_coasting.tracker().tracks(), id_a) == nullptr;
+    if (!deleted) {
+      ASSERT_EQ(s.with_coasting.engagedId(), id_a);
+      bool found = true;
+      estimated(s.without_coasting, &found);
+      EXPECT_FALSE(found) << "a coasts: not reported, and b is not reported instead";
+    }
+  }
+  ASSERT_TRUE(deleted);
+  EXPECT_GT(hitsOf(s.with_coasting, id_c), hitsOf(s.with_coasting, id_b));
+  EXPECT_EQ(s.with_coasting.engagedId(), id_b);
+  EXPECT_EQ(s.without_coasting.engagedId(), idNear(s.without_coasting, b1));
+  bool found = false;
+  EXPECT_LT((estimated(s.with_coasting, &found) - b1).norm(), 0.3);
+  EXPECT_TRUE(found);
+}
+
+// The rule alone, on hand-made tracks.
+Track track(std::uint32_t id, TrackState state, double x, double y, int hits = 10) {
+  Track t;
+  t.id = id;
+  t.state = state;
+  t.kf.x << x, y, 0.0, 0.0;
+  t.hits = hits;
+  return t;
+}
+
+TEST(EngagedTrack, NearestConfirmedWhenNobodyIsEngaged) {
+  const std::vector<Track> tracks = {track(1, TrackState::kConfirmed, 4.0, 0.0, 50),
+                                     track(2, TrackState::kTentative, 1.0, 0.0),
+                                     track(3, TrackState::kCoasting, 1.5, 0.0),
+                                     track(4, TrackState::kConfirmed, 2.0, -1.0, 5)};
+  EXPECT_EQ(pdt::engagedTrackId(tracks, 0), 4u);
+  EXPECT_EQ(pdt::engagedTrackId({}, 0), 0u);
+  EXPECT_EQ(pdt::engagedTrackId({track(5, TrackState::kCoasting, 1.0, 0.0)}, 0), 0u)
+      << "a coasting prediction is not engaged";
+}
+
+TEST(EngagedTrack, KeptWhileItExistsElseReengaged) {
+  std::vector<Track> tracks = {track(1, TrackState::kConfirmed, 1.0, 0.0),
+                               track(7, TrackState::kCoasting, 5.0, 0.0)};
+  EXPECT_EQ(pdt::engagedTrackId(tracks, 7), 7u) << "coasting, farther: still engaged";
+  tracks.erase(tracks.begin() + 1);
+  EXPECT_EQ(pdt::engagedTrackId(tracks, 7), 1u) << "deleted: nearest confirmed";
+  EXPECT_EQ(pdt::engagedTrackId({track(2, TrackState::kConfirmed, 2.0, 0.0),
+                                 track(1, TrackState::kConfirmed, 0.0, 2.0)}, 0), 1u)
+      << "equal distance: the older id";
+}
+
+}  // namespace
