@@ -28,7 +28,8 @@ odometry_noise: true
 # --- association ---
 # paper: greedy nearest by distance, displacement + blob-size gate (the paper's matching);
 # global: Hungarian on Mahalanobis + size cost with a chi-square gate (default global).
-# The detection message has no colour histogram, so the appearance cue is unused here.
+# Global mode also weighs the torso colour histograms that the detector sends (weight 4.0,
+# gate 0.8 Bhattacharyya; core defaults, src/core/track_matching.h).
 association_mode: global
 # No pair farther apart than this, metres (default 2.5).
 max_distance: 2.5
@@ -99,6 +100,21 @@ confirmed_timeout: 2.0
 # A confirmed track unmatched this long in total (out of view included) is deleted; within
 # it a returning person keeps the id, seconds (default 5.0).
 reid_window: 5.0
+# Re-identification of a person lost for longer (src/core/reid_gallery.cpp): a deleted
+# confirmed track with at least reid_min_hits hits (default 15: enough frames for a stable
+# colour model) is remembered for reid_memory seconds after its last hit (default 15: 10 s
+# out of view beyond reid_window). A newly confirmed track takes back its id when the torso
+# hue-saturation histograms are within reid_max_appearance_distance (Bhattacharyya, no unit,
+# default 0.4; SYNTHETIC training split, three_people + out_and_back: a person's model at
+# loss against the same person's first 10 frames 0.01-0.15, against another person
+# 0.52-0.98) and it is within reid_reach_base + reid_max_speed * (time since the last hit)
+# of where the person was lost (defaults 1.0 m, 1.5 m/s: a brisk walk).
+reid_gallery: true
+reid_memory: 15.0
+reid_max_appearance_distance: 0.4
+reid_reach_base: 1.0
+reid_max_speed: 1.5
+reid_min_hits: 15
 # Velocity decay time constant of an unmatched confirmed track, seconds (default 0.5): a
 # lost walker's prediction stops ~tau * speed beyond the point where he was lost.
 coast_velocity_tau: 0.5

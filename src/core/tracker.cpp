@@ -32,7 +32,7 @@ bool isValidDetection(const Detection& d) {
   return llt.info() == Eigen::Success;
 }
 
-Tracker::Tracker(const TrackerParams& params) : params_(params) {
+Tracker::Tracker(const TrackerParams& params) : params_(params), gallery_(params.reid) {
   params_.lifecycle.confirm_window = std::clamp(params_.lifecycle.confirm_window, 1, 32);
   params_.lifecycle.confirm_hits =
       std::clamp(params_.lifecycle.confirm_hits, 1, params_.lifecycle.confirm_window);
@@ -40,6 +40,7 @@ Tracker::Tracker(const TrackerParams& params) : params_(params) {
 
 void Tracker::reset() {
   tracks_.clear();
+  gallery_.clear();
   has_time_ = false;
   last_odom_ = OdometryInput();
   status_ = StepStatus();
@@ -90,8 +91,13 @@ const std::vector<Track>& Tracker::step(double time, const OdometryInput& odom,
   }
   const size_t before = tracks_.size();
   tracks_.erase(std::remove_if(tracks_.begin(), tracks_.end(),
-                               [&](const Track& t) { return shouldDelete(t, time); }),
+                               [&](const Track& t) {
+                                 if (!shouldDelete(t, time)) return false;
+                                 gallery_.remember(t);
+                                 return true;
+                               }),
                 tracks_.end());
+  gallery_.expire(time);
   status_.deleted = static_cast<int>(before - tracks_.size());
   createTracks(dets, R, used, time);
 
@@ -142,6 +148,7 @@ void Tracker::predictAll(double dt, const OdometryInput& odom) {
     status_.odometry_missing = !status_.ego_motion_applied;
     if (status_.ego_motion_applied) u = odometryIncrement(last_odom_.pose, odom.pose);
   }
+  if (status_.ego_motion_applied) gallery_.compensate(u);
   const OdometryNoise* noise = params_.odometry_noise_enabled ? &params_.odometry_noise : nullptr;
   for (Track& t : tracks_) {
     if (status_.ego_motion_applied) compensateEgoMotion(u, t.kf.x, t.kf.P, noise);
@@ -169,6 +176,14 @@ void Tracker::updateMatched(Track& t, const Detection& d, double time) {
   blendHistogram(t.histogram, d.histogram, a.model_rate);
   const LifecycleParams& l = params_.lifecycle;
   if (t.isConfirmed() || hitsInWindow(t, l.confirm_window) >= l.confirm_hits) {
+    // A new person is checked against the lost ones once, when confirmed: a tentative
+    // track's colours are too few frames to trust.
+    if (!t.isConfirmed()) {
+      if (const auto id = gallery_.claim(t, time)) {
+        t.id = *id;
+        ++status_.reidentified;
+      }
+    }
     t.state = TrackState::kConfirmed;
   }
 }

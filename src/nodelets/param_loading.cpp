@@ -135,6 +135,13 @@ TrackerParams loadTrackerParams(const ParamReader& r) {
   r.get("tentative_timeout", l.tentative_timeout);
   r.get("confirmed_timeout", l.confirmed_timeout);
   r.get("reid_window", l.reid_window);
+  ReidParams& g = p.reid;
+  r.get("reid_gallery", g.enabled);
+  r.get("reid_memory", g.memory);
+  r.get("reid_max_appearance_distance", g.max_appearance_distance);
+  r.get("reid_reach_base", g.reach_base);
+  r.get("reid_max_speed", g.max_speed);
+  r.get("reid_min_hits", g.min_hits);
   r.get("coast_velocity_tau", l.coast_velocity_tau);
   r.get("duplicate_distance", l.duplicate_distance);
   r.get("sigma_a", p.motion.sigma_a);

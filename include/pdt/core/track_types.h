@@ -30,7 +30,9 @@ enum class TrackState : std::uint8_t {
 };
 
 struct Track {
-  std::uint32_t id = 0;  // unique, never reused within a Tracker's life
+  // Unique among live tracks, never given to another person: a re-identified person takes
+  // back their own old id (reid_gallery.h).
+  std::uint32_t id = 0;
   TrackState state = TrackState::kTentative;
   KalmanTrack kf;        // x = (x, y, vx, vy) in base_link at the current time
   double created = 0.0;        // s, time of the first detection
@@ -63,6 +65,7 @@ struct StepStatus {
   int matched = 0;
   int created = 0;
   int deleted = 0;
+  int reidentified = 0;  // newly confirmed tracks that took back a lost person's id
 };
 
 }  // namespace pdt

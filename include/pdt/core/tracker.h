@@ -6,6 +6,8 @@
 #pragma once
 
 #include <cstdint>
+
+#include "pdt/core/reid_gallery.h"
 #include <vector>
 
 #include "pdt/core/ego_motion.h"
@@ -41,6 +43,7 @@ struct LifecycleParams {
 struct TrackerParams {
   AssociationParams association;
   LifecycleParams lifecycle;
+  ReidParams reid;  // lost persons taken back by appearance and reach (reid_gallery.h)
   MotionModel motion;
   MeasurementNoise measurement;
   FieldOfView fov;
@@ -68,10 +71,11 @@ class Tracker {
   const std::vector<Track>& step(double time, const OdometryInput& odom,
                                  const std::vector<Detection>& detections);
 
-  // Drops every track and the time/odometry history; ids keep counting (never reused).
+  // Drops every track, the lost persons and the time/odometry history; ids keep counting.
   void reset();
 
   const std::vector<Track>& tracks() const { return tracks_; }
+  const ReidGallery& gallery() const { return gallery_; }
   const StepStatus& status() const { return status_; }
   const TrackerParams& params() const { return params_; }
   bool hasTime() const { return has_time_; }
@@ -89,6 +93,7 @@ class Tracker {
 
   TrackerParams params_;
   std::vector<Track> tracks_;
+  ReidGallery gallery_;
   StepStatus status_;
   std::uint32_t next_id_ = 1;
   bool has_time_ = false;
