@@ -112,6 +112,18 @@ seated_max_top: 0.0
 # (default 0.10: half an adult's chest depth of 0.20-0.25 m; set from anthropometry, not
 # tuned). The message's position_camera stays the measured centroid.
 body_half_depth: 0.10
+# A Haar upper body must look like one in depth too (src/core/person_detector.cpp,
+# upperBodySilhouette): at the box's top centre a head at the body's depth (at least
+# haar_min_head_fraction of that patch within haar_silhouette_band of it; dark hair returns
+# no depth, so not all of it), and beside the head, in the box's top corners, the room
+# behind (on average at least haar_min_background_fraction of their pixels farther than the
+# band, or without depth). A cabinet, a picture or a lamp that fools the cascade is solid
+# there. Defaults true, 0.3 m (as appearance_depth_band), 0.2, 0.5; set from the shape of an
+# upper body, not tuned.
+haar_silhouette: true
+haar_silhouette_band: 0.3
+haar_min_head_fraction: 0.2
+haar_min_background_fraction: 0.5
 # Two detections closer than this on the floor are one person, metres (default 0.35).
 nms_ground_distance: 0.35
 # Measurement noise of the reported ground point (as in tracker.yaml): sigma along the ray

@@ -52,7 +52,49 @@ std::optional<float> upperBodyDepth(const cv::Mat& depth, const cv::Rect& r) {
   return z[z.size() / 2];
 }
 
+// Fractions of a patch's pixels at the body's depth (within `band` of z) and behind it
+// (farther than z + band, or no depth: the sensor's range ends in the room behind).
+struct PatchDepths {
+  float body = 0.0f;
+  float behind = 0.0f;
+};
+PatchDepths patchDepths(const cv::Mat& depth, cv::Rect r, float z, float band) {
+  r &= cv::Rect(0, 0, depth.cols, depth.rows);
+  PatchDepths out;
+  if (r.area() == 0) return out;
+  int body = 0, behind = 0;
+  for (int v = r.y; v < r.y + r.height; ++v) {
+    const float* row = depth.ptr<float>(v);
+    for (int u = r.x; u < r.x + r.width; ++u) {
+      const float d = row[u];
+      if (!(d > 0.0f) || d > z + band) {
+        ++behind;
+      } else if (d >= z - band) {
+        ++body;
+      }
+    }
+  }
+  out.body = static_cast<float>(body) / r.area();
+  out.behind = static_cast<float>(behind) / r.area();
+  return out;
+}
+
 }  // namespace
+
+bool upperBodySilhouette(const cv::Mat& depth, const cv::Rect& box, float z,
+                         const PersonDetectorParams& p) {
+  const int w = box.width, h = box.height;
+  const int corner_w = w / 5, top_h = h * 3 / 10;
+  const PatchDepths head =
+      patchDepths(depth, cv::Rect(box.x + w * 2 / 5, box.y + h / 20, w / 5, top_h), z,
+                  p.haar_silhouette_band);
+  const PatchDepths left =
+      patchDepths(depth, cv::Rect(box.x, box.y, corner_w, top_h), z, p.haar_silhouette_band);
+  const PatchDepths right = patchDepths(
+      depth, cv::Rect(box.x + w - corner_w, box.y, corner_w, top_h), z, p.haar_silhouette_band);
+  return head.body >= p.haar_min_head_fraction &&
+         0.5f * (left.behind + right.behind) >= p.haar_min_background_fraction;
+}
 
 PersonWindow personWindow(const Blob& blob, const FloorEstimate& floor,
                           const CameraIntrinsics& k, const PersonDetectorParams& params) {
@@ -166,6 +208,7 @@ void PersonDetector::haarLayer(const cv::Mat& bgr, const cv::Mat& depth,
     if (!z) continue;
     const float width_m = d.rect.width * *z / k.fx;
     if (width_m < params_.haar_min_width_m || width_m > params_.haar_max_width_m) continue;
+    if (params_.haar_silhouette && !upperBodySilhouette(depth, d.rect, *z, params_)) continue;
     const Eigen::Vector3f p =
         k.backProject(d.rect.x + 0.5f * d.rect.width, d.rect.y + 0.5f * d.rect.height, *z);
     found.push_back(makeDetection(DetectorLayer::kHaar, d.neighbours, p, d.rect, -1));

@@ -124,6 +124,7 @@ TrackerParams loadTrackerParams(const ParamReader& r) {
   AssociationParams& a = p.association;
   r.get("max_distance", a.max_distance);
   r.get("size_gate", a.size_gate);
+  r.get("paper_size_gate", a.paper_size_gate);
   r.get("paper_gate_base", a.paper_gate_base);
   r.get("paper_max_speed", a.paper_max_speed);
   r.get("chi2_gate", a.chi2_gate);
@@ -218,6 +219,10 @@ PersonDetectorParams loadPersonDetectorParams(const ParamReader& r) {
   r.get("head_dropout_margin", p.head_dropout_margin);
   r.get("unverified_floor_retry", p.unverified_floor_retry);
   r.get("seated_max_top", p.seated_max_top);
+  r.get("haar_silhouette", p.haar_silhouette);
+  r.get("haar_silhouette_band", p.haar_silhouette_band);
+  r.get("haar_min_head_fraction", p.haar_min_head_fraction);
+  r.get("haar_min_background_fraction", p.haar_min_background_fraction);
   r.get("body_half_depth", p.body_half_depth);
   r.get("unverified_floor_margin", p.unverified_floor_margin);
   HeadShouldersParams& hs = p.head_shoulders;

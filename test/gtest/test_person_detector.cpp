@@ -1,11 +1,12 @@
 // Integrated detector on real Kinect frames (PCL's five_people.pcd and a desk scene,
 // BSD-3-Clause; see /work/shared/data/README.md), and the Haar layer's gating.
-#include <algorithm>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cstdio>
 #include <future>
+#include <limits>
 #include <stdexcept>
 #include <chrono>
 #include <string>
@@ -250,3 +251,32 @@ TEST_F(RealFrames, AsyncHaarResultUsedOnTheNextFrame) {
 }
 
 }  // namespace
+
+namespace {
+
+// Depth of a Haar box's scene: a 100x80 box at (200, 100), body at 2.5 m, room at 5 m.
+cv::Mat haarScene(bool solid, bool hair_dropout) {
+  cv::Mat d(480, 640, CV_32F, cv::Scalar(5.0f));
+  const cv::Rect box(200, 100, 100, 80);
+  if (solid) {
+    d(box) = 2.5f;  // a cabinet front filling the whole box
+    return d;
+  }
+  d(cv::Rect(235, 100, 30, 30)) = 2.5f;  // head, narrower than the shoulders
+  d(cv::Rect(200, 130, 100, 50)) = 2.5f;  // shoulders and chest
+  if (hair_dropout) d(cv::Rect(235, 100, 30, 12)) = std::numeric_limits<float>::quiet_NaN();
+  return d;
+}
+
+}  // namespace
+
+TEST(UpperBodySilhouette, HeadAndShouldersPassASolidBoxDoesNot) {
+  const pdt::PersonDetectorParams p = shippedParams();
+  const cv::Rect box(200, 100, 100, 80);
+  EXPECT_TRUE(pdt::upperBodySilhouette(haarScene(false, false), box, 2.5f, p));
+  EXPECT_TRUE(pdt::upperBodySilhouette(haarScene(false, true), box, 2.5f, p));
+  EXPECT_FALSE(pdt::upperBodySilhouette(haarScene(true, false), box, 2.5f, p));
+  // Nothing at the box's depth at all (a picture on a far wall): no head.
+  EXPECT_FALSE(pdt::upperBodySilhouette(cv::Mat(480, 640, CV_32F, cv::Scalar(5.0f)), box, 2.5f,
+                                        p));
+}

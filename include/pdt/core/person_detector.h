@@ -70,6 +70,16 @@ struct PersonDetectorParams {
   // surface's centroid along the viewing ray (adult chest depth 0.20-0.25 m, so about half
   // of it; default 0.10 m). position_camera stays the measured centroid.
   float body_half_depth = 0.10f;  // m
+  // A Haar upper body must look like one in depth, too: a head at the body's depth at the
+  // box's top centre (at least haar_min_head_fraction of that patch within
+  // haar_silhouette_band of the body's depth; dark hair returns no depth, so not all), and
+  // beside the head, in the box's top corners, the room behind (on average at least
+  // haar_min_background_fraction farther than the band, or no depth). A cabinet, a picture or
+  // a lamp that fools the cascade is solid in those corners.
+  bool haar_silhouette = true;               // (default true)
+  float haar_silhouette_band = 0.3f;         // m (default 0.3, as appearance_depth_band)
+  float haar_min_head_fraction = 0.2f;       // (default 0.2)
+  float haar_min_background_fraction = 0.5f; // (default 0.5)
   // Non-maximum suppression: two detections closer than this on the floor are one person.
   float nms_ground_distance = 0.35f;  // m (default 0.35)
   MeasurementNoise noise;             // R of the reported ground point (sensor_model.h)
@@ -178,6 +188,10 @@ class PersonDetector {
   cv::Mat appearance_mask_;  // full-size buffer; only each torso's region is written
   CameraMount2D mount_;
 };
+
+// The depth test of a Haar upper-body box at depth `z` (see haar_silhouette).
+bool upperBodySilhouette(const cv::Mat& depth, const cv::Rect& box, float z,
+                         const PersonDetectorParams& params);
 
 // Where a person standing in `blob` would appear (see HogClassifier), from the floor.
 // `top_cut`: the blob's top is the image edge, not the head (borderContact); the 4-argument

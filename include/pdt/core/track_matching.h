@@ -24,9 +24,12 @@ struct AssociationParams {
   AssociationMode mode = AssociationMode::kGlobal;
   // Both modes: no pair farther apart than this, m (default 2.5: bounds a coasting gate).
   double max_distance = 2.5;
-  // Both modes: relative size change |a - b| / max(a, b) of width or height above which the
-  // blob is "not the same size" (default 0.5: cropped bodies at the image border vary a lot).
-  double size_gate = 0.5;
+  // Relative size change |a - b| / max(a, b) of width or height above which the blob is "not
+  // the same size" (defaults 0.5: cropped bodies at the image border vary a lot). Paper mode
+  // gates on it (sec. 3.3); global mode scales its size cost by size_gate and gates on it
+  // too, so 1.0 there keeps the cost and drops the gate.
+  double size_gate = 0.5;        // global mode
+  double paper_size_gate = 0.5;  // paper mode
   // Paper mode: a person moves at most paper_gate_base + paper_max_speed * (time since the
   // track's last hit) between two matches, m and m/s (defaults 0.3 m, 2.0 m/s).
   double paper_gate_base = 0.3;
