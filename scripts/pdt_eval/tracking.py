@@ -251,7 +251,7 @@ def matched_errors(acc: mm.MOTAccumulator, frames: list[dict]) -> pd.DataFrame:
     ev = ev[ev["Type"].isin(["MATCH", "SWITCH"])]
     by_frame = {f["frame"]: f for f in frames}
     ray = [ray_offset(by_frame[i], o, h) if "robot_xy" in by_frame[i] else float("nan")
-           for i, o, h in zip(ev["FrameId"], ev["OId"], ev["HId"])]
+           for i, o, h in zip(ev["FrameId"], ev["OId"], ev["HId"], strict=True)]
     return pd.DataFrame(dict(frame=ev["FrameId"].to_numpy(int),
                              stamp_ns=[by_frame[i]["stamp_ns"] for i in ev["FrameId"]],
                              person=ev["OId"].to_numpy(), track=ev["HId"].to_numpy(),

@@ -43,9 +43,13 @@ TEST(BodyExtent, WithoutMetricSizeTheBoxAtItsDepthIsUsed) {
 }
 
 // 8 HOG frames start and confirm a track of a 1.75 m body; then HOG fails and Haar sees the
-// same person's upper body (0.6 m tall) for 20 frames at 15 Hz.
-std::vector<pdt::Track> hogThenHaar(pdt::BodyExtent haar_extent, std::uint32_t* first_id) {
-  pdt::Tracker tracker(pdt_test::shippedConfig().tracker);
+// same person's upper body (0.6 m tall) for 20 frames at 15 Hz. The shipped tracker, in its
+// shipped (global) or the paper's association mode.
+std::vector<pdt::Track> hogThenHaar(pdt::BodyExtent haar_extent, pdt::AssociationMode mode,
+                                    std::uint32_t* first_id) {
+  pdt::TrackerParams params = pdt_test::shippedConfig().tracker;
+  params.association.mode = mode;
+  pdt::Tracker tracker(params);
   double t = 0.0;
   for (int i = 0; i < 8; ++i, t += 1.0 / 15) {
     tracker.step(t, {}, {viaMessage(detection(pdt::BodyExtent::kFullBody, 0.5, 1.75))});
@@ -58,9 +62,11 @@ std::vector<pdt::Track> hogThenHaar(pdt::BodyExtent haar_extent, std::uint32_t* 
   return tracker.tracks();
 }
 
-TEST(BodyExtent, HaarUpperBodyUpdatesTheTrackHogStarted) {
+class BodyExtentModes : public ::testing::TestWithParam<pdt::AssociationMode> {};
+
+TEST_P(BodyExtentModes, HaarUpperBodyUpdatesTheTrackHogStarted) {
   std::uint32_t id = 0;
-  const auto tracks = hogThenHaar(pdt::BodyExtent::kUpperBody, &id);
+  const auto tracks = hogThenHaar(pdt::BodyExtent::kUpperBody, GetParam(), &id);
   ASSERT_EQ(tracks.size(), 1u);
   EXPECT_EQ(tracks.front().id, id);
   EXPECT_EQ(tracks.front().state, pdt::TrackState::kConfirmed);
@@ -68,10 +74,15 @@ TEST(BodyExtent, HaarUpperBodyUpdatesTheTrackHogStarted) {
   EXPECT_NEAR(tracks.front().size(pdt::BodyExtent::kFullBody).height, 1.75, 1e-6);
 }
 
-// The control: the same upper bodies taken for full bodies fail the size gate (the bug).
-TEST(BodyExtent, UpperBodyTakenForAFullBodyFailsTheSizeGate) {
+INSTANTIATE_TEST_SUITE_P(Shipped, BodyExtentModes,
+                         ::testing::Values(pdt::AssociationMode::kGlobal,
+                                           pdt::AssociationMode::kPaper));
+
+// The control: the same upper bodies taken for full bodies fail the paper mode's size gate
+// (paper_size_gate 0.5; the shipped global mode has a size cost but no hard size gate).
+TEST(BodyExtent, UpperBodyTakenForAFullBodyFailsThePaperSizeGate) {
   std::uint32_t id = 0;
-  const auto tracks = hogThenHaar(pdt::BodyExtent::kFullBody, &id);
+  const auto tracks = hogThenHaar(pdt::BodyExtent::kFullBody, pdt::AssociationMode::kPaper, &id);
   bool hog_track_matched = false;
   for (const pdt::Track& t : tracks) hog_track_matched |= t.id == id && t.matched;
   EXPECT_FALSE(hog_track_matched);

@@ -1,7 +1,6 @@
 """The body-centre bias metric: a track's signed offset along the robot-to-person ray."""
 import numpy as np
 import pytest
-
 from pdt_eval import tracking
 
 
