@@ -62,7 +62,8 @@ def robot_to_world(q_r, pose) -> np.ndarray:
 
 
 def error_stats(err) -> dict:
-    """Statistics of ONE series of absolute 2D errors (m); NaNs (no estimate) dropped."""
+    """Statistics of ONE series of errors (m: absolute 2D errors, or signed offsets); NaNs
+    (no estimate) dropped."""
     e = np.asarray(err, float)
     e = e[np.isfinite(e)]
     if len(e) == 0:
@@ -250,6 +251,7 @@ def matched_errors(acc: mm.MOTAccumulator, frames: list[dict]) -> pd.DataFrame:
     ev = acc.mot_events.reset_index()
     ev = ev[ev["Type"].isin(["MATCH", "SWITCH"])]
     by_frame = {f["frame"]: f for f in frames}
+    # Frames built without a robot position (by hand, in tests) have no ray: NaN.
     ray = [ray_offset(by_frame[i], o, h) if "robot_xy" in by_frame[i] else float("nan")
            for i, o, h in zip(ev["FrameId"], ev["OId"], ev["HId"], strict=True)]
     return pd.DataFrame(dict(frame=ev["FrameId"].to_numpy(int),

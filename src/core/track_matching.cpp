@@ -30,7 +30,8 @@ double paperCost(const Track& t, const Detection& d, double time, const Associat
   const double dist = (d.position - t.kf.position()).norm();
   const double reach = p.paper_gate_base + p.paper_max_speed * std::max(time - t.last_hit, 0.0);
   double unused = 0.0;
-  if (dist > std::min(reach, p.max_distance) || !sizeCompatible(t, d, p.paper_size_gate, &unused)) {
+  if (dist > std::min(reach, p.max_distance) ||
+      !sizeCompatible(t, d, p.paper_size_gate, &unused)) {
     return kInf;
   }
   return dist;

@@ -31,14 +31,6 @@ inline geometry_msgs::Quaternion quaternionOfYaw(double yaw) {
   return q;
 }
 
-inline Detection withAppearance(Detection d, const DetectedPerson& m) {
-  // 8x8 hue-saturation, as the detector computes it; anything else means "no cue".
-  if (m.appearance.size() == 64) {
-    d.histogram = cv::Mat(8, 8, CV_32F, const_cast<float*>(m.appearance.data())).clone();
-  }
-  return d;
-}
-
 inline Detection toDetection(const DetectedPerson& m, double camera_fx) {
   Detection d;
   d.position = Eigen::Vector2d(m.position.x, m.position.y);
@@ -50,20 +42,21 @@ inline Detection toDetection(const DetectedPerson& m, double camera_fx) {
   }
   if (m.extent < kBodyExtents) d.extent = static_cast<BodyExtent>(m.extent);
   const auto metric = [](float v) { return std::isfinite(v) && v > 0.0f; };
+  const double z = m.position_camera.z;
   if (metric(m.body_width) || metric(m.body_height)) {
     if (metric(m.body_width)) d.width = m.body_width;
     if (metric(m.body_height)) d.height = m.body_height;
-    return withAppearance(d, m);
-  }
-  // A detector that sent no metric size: the box at the body's depth.
-  const double z = m.position_camera.z;
-  if (std::isfinite(z) && z > 0.0 && camera_fx > 0.0) {
+  } else if (std::isfinite(z) && z > 0.0 && camera_fx > 0.0) {
+    // A detector that sent no metric size: the box at the body's depth.
     if (m.bbox_width > 0) d.width = m.bbox_width * z / camera_fx;
     if (m.bbox_height > 0) d.height = m.bbox_height * z / camera_fx;
   }
-  return withAppearance(d, m);
+  // 8x8 hue-saturation, as the detector computes it; anything else means "no cue".
+  if (m.appearance.size() == 64) {
+    d.histogram = cv::Mat(8, 8, CV_32F, const_cast<float*>(m.appearance.data())).clone();
+  }
+  return d;
 }
-
 
 inline void fillTrackedPerson(TrackedPerson& out, const Track& t, const Eigen::Vector4d& x,
                             const Eigen::Matrix4d& P, double now) {

@@ -2,7 +2,7 @@
 
 #include <vector>
 
-#include "engaged_track.h"
+#include "pdt/core/engaged_track.h"
 #include "tracker_msgs.h"
 
 namespace pdt {

@@ -31,7 +31,7 @@ class TrackingSession {
   // One detection message with the odometry pose at its stamp (invalid = none).
   FrameOutcome process(const DetectedPersonArray& msg, const OdometryInput& odom);
 
-  // The engaged person (engaged_track.h: kept while the track exists, else the nearest
+  // The engaged person (pdt/core/engaged_track.h: kept while the track exists, else the nearest
   // confirmed track); posePerson in base_frame. foundperson is false while nobody is engaged
   // or the engaged track coasts and estimate_includes_coasting is off: another person is
   // not reported instead, since the robot is still engaged with the one it lost.

@@ -61,7 +61,8 @@ class RunWriter {
 std::string jsonString(const std::string& s);
 std::string jsonObject(const std::vector<std::pair<std::string, std::string>>& fields,
                        int indent = 1);
-const char* layerName(std::uint8_t detector);  // DetectedPerson::DETECTOR_* -> hog|haar|depth|head_shoulders
+// DetectedPerson::DETECTOR_* -> hog | haar | depth | head_shoulders
+const char* layerName(std::uint8_t detector);
 const char* stateName(TrackState state);       // tentative | confirmed | coasting
 const char* floorSourceName(FloorTrackSource s);  // none | prior | fitted | held
 

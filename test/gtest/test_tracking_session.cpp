@@ -9,8 +9,9 @@
 #include <functional>
 #include <vector>
 
-#include "../../src/nodelets/engaged_track.h"
 #include "../../src/nodelets/tracking_session.h"
+#include "pdt/core/engaged_track.h"
+#include "shipped_config.h"
 
 namespace {
 
@@ -53,11 +54,13 @@ Eigen::Vector2d lerp(const Eigen::Vector2d& a, const Eigen::Vector2d& b, double 
   return a + (b - a) * f;
 }
 
-// Two sessions on the same frames: estimate_includes_coasting on (the default) and off.
+// Two sessions of the shipped config/tracker.yaml on the same frames:
+// estimate_includes_coasting as shipped (on) and off.
 struct Sessions {
-  TrackingSession with_coasting{pdt::TrackerParams(), pdt::TrackerNodeOptions()};
-  TrackingSession without_coasting{pdt::TrackerParams(), [] {
-    pdt::TrackerNodeOptions o;
+  const pdt::PipelineConfig shipped = pdt_test::shippedConfig();
+  TrackingSession with_coasting{shipped.tracker, shipped.node};
+  TrackingSession without_coasting{shipped.tracker, [this] {
+    pdt::TrackerNodeOptions o = shipped.node;
     o.estimate_includes_coasting = false;
     return o;
   }()};

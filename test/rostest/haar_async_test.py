@@ -7,11 +7,11 @@ import subprocess
 import sys
 import tempfile
 import threading
-import time
 import unittest
 
 import rospy
 import rostest
+from graph_play import play_into_graph
 from pdt.msg import DetectedPerson, DetectedPersonArray, TrackedPersonArray
 
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -36,16 +36,8 @@ class HaarAsyncTest(unittest.TestCase):
         rospy.Subscriber("/pdt/detections", DetectedPersonArray, cls.keep(cls.dets),
                          queue_size=100)
         rospy.Subscriber("/pdt/tracks", TrackedPersonArray, cls.keep(cls.tracks), queue_size=100)
-        deadline = time.time() + 60.0
-        while "/pdt/tracks" not in dict(rospy.get_published_topics()):
-            if time.time() > deadline:
-                raise RuntimeError("the tracker nodelet never advertised /pdt/tracks")
-            time.sleep(0.2)
-        time.sleep(2.0)
         assert rospy.get_param("/pdt/detector/haar/asynchronous") is True
-        subprocess.run(["rosbag", "play", "-q", "-r", str(rospy.get_param("~rate")),
-                        os.path.join(cls.tmp, source + ".bag")], check=True)
-        time.sleep(3.0)
+        play_into_graph(os.path.join(cls.tmp, source + ".bag"), rospy.get_param("~rate"))
 
     @classmethod
     def keep(cls, table):

@@ -13,12 +13,12 @@ import subprocess
 import sys
 import tempfile
 import threading
-import time
 import unittest
 
 import numpy as np
 import rospy
 import rostest
+from graph_play import play_into_graph
 from pdt.msg import (
     DetectedPersonArray,
     MBOTpersonGTData,
@@ -65,15 +65,7 @@ class PipelineTest(unittest.TestCase):
         rospy.Subscriber("/pdt/tracks", TrackedPersonArray, cls.keep(cls.tracks), queue_size=50)
         rospy.Subscriber("/mbot_person_estimated_data", MBOTpersonGTData,
                          lambda m: cls.estimates.append(m), queue_size=50)
-        deadline = time.time() + 60.0
-        while "/pdt/tracks" not in dict(rospy.get_published_topics()):
-            if time.time() > deadline:
-                raise RuntimeError("the tracker nodelet never advertised /pdt/tracks")
-            time.sleep(0.2)
-        time.sleep(2.0)
-        subprocess.run(["rosbag", "play", "-q", "-r", str(rospy.get_param("~rate")), cls.bag],
-                       check=True)
-        time.sleep(3.0)
+        play_into_graph(cls.bag, rospy.get_param("~rate"))
 
     @classmethod
     def keep(cls, table):

@@ -6,12 +6,11 @@
 #pragma once
 
 #include <cstdint>
-
-#include "pdt/core/reid_gallery.h"
 #include <vector>
 
 #include "pdt/core/ego_motion.h"
 #include "pdt/core/kalman_track.h"
+#include "pdt/core/reid_gallery.h"
 #include "pdt/core/sensor_model.h"
 #include "pdt/core/track_matching.h"
 #include "pdt/core/track_types.h"

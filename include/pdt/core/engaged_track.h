@@ -1,6 +1,6 @@
 // Which person /mbot_person_estimated_data follows: the one the robot is engaged with, not
-// whichever track is strongest this frame. ROS-free (tracks only), so the rule is
-// unit-testable on its own; TrackingSession keeps the engaged id between frames.
+// whichever track is strongest this frame. The rule is core (tracks only); TrackingSession
+// (src/nodelets) keeps the engaged id between frames.
 #pragma once
 
 #include <cstdint>

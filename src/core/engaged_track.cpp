@@ -1,4 +1,4 @@
-#include "engaged_track.h"
+#include "pdt/core/engaged_track.h"
 
 namespace pdt {
 
