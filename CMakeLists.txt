@@ -36,7 +36,7 @@ generate_messages(DEPENDENCIES std_msgs geometry_msgs)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES pdt_core pdt_nodelets
+  LIBRARIES pdt_core pdt_ros pdt_nodelets
   CATKIN_DEPENDS ${PDT_CATKIN_DEPS} message_runtime
   DEPENDS OpenCV EIGEN3 YAML_CPP
 )
@@ -49,10 +49,19 @@ target_include_directories(pdt_core PUBLIC include)
 target_link_libraries(pdt_core ${OpenCV_LIBS})
 
 # Thin ROS glue: one nodelet per file in src/nodelets, registered in nodelet_plugins.xml.
+# The ROS layer both the nodelets and the offline runner use (include/pdt/ros): message
+# conversions, parameter loading, camera context, tracking session, markers.
+file(GLOB PDT_ROS_SOURCES CONFIGURE_DEPENDS src/ros/*.cpp)
+add_library(pdt_ros ${PDT_ROS_SOURCES})
+target_include_directories(pdt_ros SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(pdt_ros pdt_core ${catkin_LIBRARIES} ${YAML_CPP_LIBRARIES})
+add_dependencies(pdt_ros ${PROJECT_NAME}_generate_messages_cpp ${catkin_EXPORTED_TARGETS})
+
+# The nodelet plugins only (nodelet_plugins.xml); nothing else links them.
 file(GLOB PDT_NODELET_SOURCES CONFIGURE_DEPENDS src/nodelets/*.cpp)
 add_library(pdt_nodelets ${PDT_NODELET_SOURCES})
 target_include_directories(pdt_nodelets SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
-target_link_libraries(pdt_nodelets pdt_core ${catkin_LIBRARIES} ${YAML_CPP_LIBRARIES})
+target_link_libraries(pdt_nodelets pdt_ros pdt_core ${catkin_LIBRARIES})
 add_dependencies(pdt_nodelets ${PROJECT_NAME}_generate_messages_cpp ${catkin_EXPORTED_TARGETS})
 
 # Benchmarks: one executable per src/bench/*.cpp, on the core library; they measure and
@@ -70,11 +79,11 @@ endforeach()
 add_executable(pdt_offline src/tools/offline_runner.cpp src/tools/bag_input.cpp
   src/tools/pipeline.cpp src/tools/progress.cpp src/tools/run_output.cpp)
 target_include_directories(pdt_offline SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
-target_link_libraries(pdt_offline pdt_nodelets pdt_core ${catkin_LIBRARIES})
+target_link_libraries(pdt_offline pdt_ros pdt_core ${catkin_LIBRARIES})
 add_dependencies(pdt_offline ${PROJECT_NAME}_generate_messages_cpp)
 target_compile_definitions(pdt_offline PRIVATE PDT_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
 
-install(TARGETS pdt_core pdt_nodelets pdt_offline ${PDT_BENCH_TARGETS}
+install(TARGETS pdt_core pdt_ros pdt_nodelets pdt_offline ${PDT_BENCH_TARGETS}
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
@@ -130,7 +139,7 @@ if(CATKIN_ENABLE_TESTING)
     catkin_add_gtest(pdt_${test_name} ${test_source} ${extra_sources})
     target_include_directories(pdt_${test_name} SYSTEM PRIVATE ${catkin_INCLUDE_DIRS}
       ${PCL_INCLUDE_DIRS})
-    target_link_libraries(pdt_${test_name} pdt_nodelets pdt_core ${catkin_LIBRARIES}
+    target_link_libraries(pdt_${test_name} pdt_ros pdt_core ${catkin_LIBRARIES}
       ${PCL_LIBRARIES} gtest_main)
     add_dependencies(pdt_${test_name} ${PROJECT_NAME}_generate_messages_cpp)
     target_compile_definitions(pdt_${test_name} PRIVATE

@@ -10,9 +10,11 @@ min_area: 0.06
 # Visible height limits, metres (defaults 0.4: torso only, legs occluded; 2.2).
 min_height: 0.4
 max_height: 2.2
-# Width limits, metres (defaults 0.15: side-on and partly hidden; 0.9: arms out).
+# Width limits, metres (defaults 0.15: side-on and partly hidden; 1.9: arms spread, since an
+# adult's arm span is about their stature, 1.9 m for a tall adult; min_aspect still bounds
+# width by height). 0.9 turned away real people dancing or reaching sideways.
 min_width: 0.15
-max_width: 0.9
+max_width: 1.9
 # Blobs wider than split_width (m, default 0.55) are split at head valleys; groups wider
 # than max_group_width (m, default 4.0) are rejected unsplit.
 split_width: 0.55

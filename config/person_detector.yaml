@@ -66,6 +66,11 @@ head_shoulders:
   # With a floor known, the head's top at least this high, metres (default 1.0: a seated
   # adult's is 1.1-1.3 m; chair backrests and couch backs are lower).
   min_top_height: 1.0
+# OpenCV threads for the whole manager process, cv::setNumThreads (default -1: leave
+# OpenCV's setting alone). It is process-wide, so it changes every nodelet in the manager,
+# a camera driver's included; 1 removes the thread pool's multi-ms spikes on small per-blob
+# calls when the manager runs nothing else that uses OpenCV.
+opencv_threads: -1
 # Run the Haar fallback layer (default true).
 use_haar: true
 # Report accepted blobs no classifier confirmed, as depth-only detections (default false).

@@ -13,6 +13,10 @@ odom_frame: odom
 # Read the robot pose from tf odom_frame->base_frame at the detection stamp instead of the
 # odom topic (default false).
 use_tf_odom: false
+# With use_tf_odom: how long to wait for odom_frame->base_frame at the detection stamp,
+# seconds (default 0.03: odometry tf is often published a few ms after the images; a longer
+# wait delays every track). Past it the filter predicts without ego-motion.
+tf_timeout: 0.03
 # Odometry older than this at the detection stamp counts as missing: the filter predicts
 # without ego-motion and a throttled warning is printed; seconds (default 0.5).
 odom_stale_time: 0.5
@@ -53,9 +57,6 @@ chi2_gate: 9.21
 size_weight: 1.0
 # Running-average rate of a track's size model per matched frame, no unit (default 0.1).
 model_rate: 0.1
-# Metric blob size from the pixel box: width = bbox_width * position_camera.z / camera_fx;
-# pixels (default 525, Kinect v1).
-camera_fx: 525.0
 
 # --- motion model ---
 # Continuous white-acceleration noise, m/s^(3/2) (default 0.7): the velocity std grows by
@@ -79,16 +80,10 @@ lateral_noise_per_m: 0.01
 # Isotropic body-centre ambiguity, metres (default 0.05).
 body_noise: 0.05
 
-# --- camera field of view on the ground plane of base_frame ---
-# Camera position and heading on the robot: metres (default 0.10, 0.0) and degrees (default 0).
-camera_x: 0.10
-camera_y: 0.0
-camera_yaw_deg: 0.0
-# Horizontal half field of view, degrees (default 28.5, Kinect v1).
-fov_half_angle_deg: 28.5
-# Usable range from the camera, metres (defaults 0.5 and 8.0).
-fov_min_range: 0.5
-fov_max_range: 8.0
+# --- field of view on the ground plane of base_frame ---
+# The camera's position, heading, half angle and depth range come with every detection
+# message (pdt/DetectedPersonArray camera_pose and fov_*: the detector's mounting from tf,
+# its camera_info and config/depth_metric.yaml), not from here.
 # A track counts as in view only this far inside the FOV: degrees (default 3.0), metres
 # (default 0.2).
 fov_margin_deg: 3.0

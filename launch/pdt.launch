@@ -28,6 +28,7 @@
     <node pkg="nodelet" type="nodelet" name="segmentation"
           args="load pdt/Segmentation /$(arg manager)" output="screen">
       <rosparam command="load" file="$(find pdt)/config/camera.yaml"/>
+      <rosparam command="load" file="$(find pdt)/config/depth_metric.yaml"/>
       <rosparam command="load" file="$(find pdt)/config/segmentation.yaml"/>
       <param name="mode" value="$(arg segmentation_mode)"/>
       <remap from="depth" to="depth_metric"/>
@@ -37,6 +38,7 @@
     <node pkg="nodelet" type="nodelet" name="blob_filter"
           args="load pdt/BlobFilter /$(arg manager)" output="screen">
       <rosparam command="load" file="$(find pdt)/config/camera.yaml"/>
+      <rosparam command="load" file="$(find pdt)/config/depth_metric.yaml"/>
       <rosparam command="load" file="$(find pdt)/config/blob_filter.yaml"/>
       <remap from="depth" to="depth_metric"/>
       <remap from="camera_info" to="$(arg camera_info_topic)"/>
@@ -45,6 +47,7 @@
     <node pkg="nodelet" type="nodelet" name="detector"
           args="load pdt/Detector /$(arg manager)" output="screen">
       <rosparam command="load" file="$(find pdt)/config/camera.yaml"/>
+      <rosparam command="load" file="$(find pdt)/config/depth_metric.yaml"/>
       <rosparam command="load" file="$(find pdt)/config/person_detector.yaml"/>
       <remap from="rgb" to="$(arg rgb_topic)"/>
       <remap from="depth" to="depth_metric"/>

@@ -4,7 +4,16 @@
 # pipeline (segmentation, blob filter, HOG, Haar, tracker) over it for the integrated
 # detector and the paper's comparison variants, evaluate against the ground truth, print
 # the summary table and the path of the report.
+#   bash scripts/demo.sh [--with-rviz]   (--with-rviz also installs rviz for play_bag.launch)
 set -euo pipefail
+for arg in "$@"; do
+  case $arg in
+    --with-rviz) export PDT_WITH_RVIZ=1 ;;
+    -h|--help) sed -n 2,8p "$0"; exit 0 ;;
+    *) echo "demo.sh: unknown argument $arg" >&2; exit 1 ;;
+  esac
+done
+set --
 source "$(dirname "${BASH_SOURCE[0]}")/setup.sh"
 pdt_setup || exit 1
 out=$PDT_ROOT/out/demo
@@ -30,3 +39,4 @@ echo
 echo "[pdt demo] contact sheet: $out/demo_contact_sheet.png"
 echo "[pdt demo] report:        $out/report/report.md"
 echo "[pdt demo] replay in rviz: source scripts/setup.sh && activate && roslaunch pdt play_bag.launch bag:=$bag"
+command -v rviz >/dev/null || echo "[pdt demo] rviz is not installed: bash scripts/demo.sh --with-rviz, or add rviz:=false"

@@ -2,7 +2,9 @@
 # Installs everything pdt needs on Debian 12 (as root) and builds the catkin workspace.
 # Idempotent: apt runs only when a package is missing, pip only when requirements changed,
 # catkin_make only rebuilds what changed. Sourced by demo.sh and test.sh.
-#   env: PDT_WERROR=1 builds with -Werror (the test command sets it).
+#   env: PDT_WERROR=1 builds with -Werror (the test command sets it);
+#        PDT_WITH_RVIZ=1 also installs rviz (requirements/apt-rviz.txt, ~150 packages with
+#        Qt and OGRE: not needed headless, so not by default; demo.sh --with-rviz sets it).
 set -euo pipefail
 
 PDT_ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -13,7 +15,9 @@ export PDT_ROOT PDT_VENV PDT_WS
 log() { printf '[pdt setup] %s\n' "$*"; }
 
 install_apt_packages() {
-  mapfile -t wanted < <(grep -v '^\s*#' "$PDT_ROOT/requirements/apt.txt" | grep -v '^\s*$')
+  local lists=("$PDT_ROOT/requirements/apt.txt")
+  if [ "${PDT_WITH_RVIZ:-0}" = 1 ]; then lists+=("$PDT_ROOT/requirements/apt-rviz.txt"); fi
+  mapfile -t wanted < <(cat "${lists[@]}" | grep -v '^\s*#' | grep -v '^\s*$')
   local missing=()
   for pkg in "${wanted[@]}"; do
     dpkg-query -W -f='${Status}' "$pkg" 2>/dev/null | grep -q "install ok installed" \

@@ -320,6 +320,7 @@ PersonDetectionResult PersonDetector::classify(
   const Eigen::Vector3f axis = T_base_camera_.linear().col(2);
   mount_ = CameraMount2D{T_base_camera_.translation().x(), T_base_camera_.translation().y(),
                          std::atan2(axis.y(), axis.x())};
+  out.T_base_camera = T_base_camera_;
 
   auto t0 = Clock::now();
   std::vector<PersonDetection> found;

@@ -28,6 +28,22 @@ bool FieldOfView::contains(const Eigen::Vector2d& p_base, bool with_margin) cons
          range <= max_range - m_r;
 }
 
+FieldOfView cameraFieldOfView(const Eigen::Isometry3f& T_base_camera, const CameraIntrinsics& k,
+                              int image_width, double min_range, double max_range,
+                              const FieldOfView& margins) {
+  FieldOfView f = margins;
+  f.mount.x = T_base_camera.translation().x();
+  f.mount.y = T_base_camera.translation().y();
+  const Eigen::Vector3f axis = T_base_camera.linear().col(2);  // optical z in base_link
+  f.mount.yaw = std::atan2(axis.y(), axis.x());
+  // The wider of the two sides when the principal point is off centre.
+  const double half_px = std::max<double>(k.cx, image_width - k.cx);
+  f.half_angle_deg = std::atan2(half_px, k.fx) / kDegToRad;
+  f.min_range = min_range;
+  f.max_range = max_range;
+  return f;
+}
+
 Eigen::Matrix2d measurementCovariance(const Eigen::Vector2d& p_base, const CameraMount2D& mount,
                                       const MeasurementNoise& noise) {
   const Eigen::Vector2d c = inCamera(p_base, mount);

@@ -38,6 +38,13 @@ Tracker::Tracker(const TrackerParams& params) : params_(params), gallery_(params
       std::clamp(params_.lifecycle.confirm_hits, 1, params_.lifecycle.confirm_window);
 }
 
+void Tracker::setFieldOfView(const FieldOfView& fov) {
+  const double margin_deg = params_.fov.margin_deg, margin_range = params_.fov.margin_range;
+  params_.fov = fov;
+  params_.fov.margin_deg = margin_deg;
+  params_.fov.margin_range = margin_range;
+}
+
 void Tracker::reset() {
   tracks_.clear();
   gallery_.clear();

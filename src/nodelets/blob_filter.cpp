@@ -15,11 +15,11 @@
 #include <exception>
 #include <memory>
 
-#include "camera_context.h"
-#include "param_loading.h"
+#include "pdt/ros/camera_context.h"
+#include "pdt/ros/param_loading.h"
 #include "pdt/core/blob_filter.h"
 #include "pdt/core/depth_image.h"
-#include "ros_conversions.h"
+#include "pdt/ros/ros_conversions.h"
 
 namespace pdt {
 
@@ -68,7 +68,7 @@ class BlobFilterNodelet : public nodelet::Nodelet {
                              labels_sub_.getTopic().c_str());
       return;
     }
-    toMetricDepth(cv_bridge::toCvShare(depth)->image, *encoding, DepthRange{}, metric_);
+    toMetricDepth(cv_bridge::toCvShare(depth)->image, *encoding, camera_.depthRange(), metric_);
     restoreSegmentation(metric_, cv_bridge::toCvShare(labels)->image,
                         camera_.intrinsics(depth->width, depth->height),
                         static_cast<int>(blobs->downsample), floorFromMsg(*blobs), seg_);

@@ -11,7 +11,8 @@
 #include <exception>
 
 #include "pdt/core/depth_image.h"
-#include "ros_conversions.h"
+#include "pdt/ros/param_loading.h"
+#include "pdt/ros/ros_conversions.h"
 
 namespace pdt {
 
@@ -20,11 +21,15 @@ class DepthMetricNodelet : public nodelet::Nodelet {
   void onInit() override {
     ros::NodeHandle& nh = getNodeHandle();
     ros::NodeHandle& pnh = getPrivateNodeHandle();
-    pnh.param("min_depth", range_.min_depth, range_.min_depth);
-    pnh.param("max_depth", range_.max_depth, range_.max_depth);
+    try {
+      range_ = loadDepthRange(NodeHandleParams(pnh));
+    } catch (const std::exception& e) {
+      NODELET_ERROR("%s; using the default depth range", e.what());
+      range_ = DepthRange{};
+    }
     if (!(range_.min_depth > 0.0f && range_.max_depth > range_.min_depth)) {
-      NODELET_ERROR("invalid depth range [%f, %f]; using [0.5, 8.0] m", range_.min_depth,
-                    range_.max_depth);
+      NODELET_ERROR("invalid depth range [%f, %f] m; using [%f, %f]", range_.min_depth,
+                    range_.max_depth, DepthRange{}.min_depth, DepthRange{}.max_depth);
       range_ = DepthRange{};
     }
     pub_ = nh.advertise<sensor_msgs::Image>("depth_metric", 5);

@@ -19,11 +19,11 @@
 #include <exception>
 #include <memory>
 
-#include "camera_context.h"
-#include "param_loading.h"
+#include "pdt/ros/camera_context.h"
+#include "pdt/ros/param_loading.h"
 #include "pdt/core/depth_image.h"
 #include "pdt/core/person_detector.h"
-#include "ros_conversions.h"
+#include "pdt/ros/ros_conversions.h"
 
 namespace pdt {
 
@@ -35,9 +35,15 @@ class DetectorNodelet : public nodelet::Nodelet {
   void onInit() override {
     ros::NodeHandle& nh = getNodeHandle();
     ros::NodeHandle& pnh = getPrivateNodeHandle();
-    // OpenCV's thread pool adds multi-ms spikes on these small per-blob calls; the nodelet
-    // manager already runs the stages in parallel.
-    cv::setNumThreads(1);
+    // cv::setNumThreads is process-wide: it would change OpenCV for every nodelet in the
+    // manager, a camera driver's included. So it is only touched when asked for.
+    int opencv_threads = -1;
+    pnh.param("opencv_threads", opencv_threads, opencv_threads);
+    if (opencv_threads >= 0) {
+      NODELET_INFO("opencv_threads %d: cv::setNumThreads for the whole manager process",
+                   opencv_threads);
+      cv::setNumThreads(opencv_threads);
+    }
     camera_.init(nh, pnh, getName());
     PersonDetectorParams params;
     try {
@@ -90,22 +96,27 @@ class DetectorNodelet : public nodelet::Nodelet {
     // onFrame logs that (throttled) and the frame is skipped.
     const cv_bridge::CvImageConstPtr bgr = toBgr8(rgb);
     const DepthView raw_depth = depthView(depth);
-    toMetricDepth(raw_depth.image->image, raw_depth.encoding, DepthRange{}, metric_);
+    toMetricDepth(raw_depth.image->image, raw_depth.encoding, camera_.depthRange(), metric_);
 
     BlobFilterResult blobs;
     for (const DepthBlob& b : accepted->blobs) blobs.accepted.push_back(blobFromMsg(b));
     for (const DepthBlob& b : rejected->blobs) {
       blobs.rejected.push_back({blobFromMsg(b), static_cast<BlobRejection>(b.rejection)});
     }
-    const PersonDetectionResult result = detector_->classify(
-        bgr->image, metric_, camera_.intrinsics(depth->width, depth->height),
-        camera_.mounting(depth->header), floorFromMsg(*accepted), std::move(blobs), ++frame_,
-        depth->header.stamp.toSec());
+    const CameraIntrinsics k = camera_.intrinsics(depth->width, depth->height);
+    const PersonDetectionResult result =
+        detector_->classify(bgr->image, metric_, k, camera_.mounting(depth->header),
+                            floorFromMsg(*accepted),
+                            std::move(blobs), ++frame_, depth->header.stamp.toSec());
 
     auto out = boost::make_shared<DetectedPersonArray>();
     out->header.stamp = depth->header.stamp;
     out->header.frame_id = camera_.baseFrame();
     out->camera_frame_id = depth->header.frame_id;
+    const DepthRange& range = camera_.depthRange();
+    fieldOfViewToMsg(cameraFieldOfView(result.T_base_camera, k, static_cast<int>(depth->width),
+                                       range.min_depth, range.max_depth, FieldOfView{}),
+                     *out);
     for (const PersonDetection& d : result.persons) {
       out->detections.push_back(detectionToMsg(d, static_cast<uint32_t>(out->detections.size())));
     }

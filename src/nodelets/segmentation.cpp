@@ -13,12 +13,12 @@
 
 #include <exception>
 
-#include "camera_context.h"
-#include "param_loading.h"
+#include "pdt/ros/camera_context.h"
+#include "pdt/ros/param_loading.h"
 #include "pdt/core/blob.h"
 #include "pdt/core/depth_image.h"
 #include "pdt/core/segmentation.h"
-#include "ros_conversions.h"
+#include "pdt/ros/ros_conversions.h"
 
 namespace pdt {
 
@@ -54,7 +54,7 @@ class SegmentationNodelet : public nodelet::Nodelet {
     // depthView throws std::invalid_argument naming a wrong encoding or a malformed image;
     // onDepth logs it (throttled) and the frame is skipped.
     const DepthView raw = depthView(msg);
-    toMetricDepth(raw.image->image, raw.encoding, DepthRange{}, metric_);
+    toMetricDepth(raw.image->image, raw.encoding, camera_.depthRange(), metric_);
     const CameraIntrinsics k = camera_.intrinsics(msg->width, msg->height);
     segmentDepth(metric_, k, params_, camera_.mounting(msg->header), tracker_,
                  msg->header.stamp.toSec(), seg_);

@@ -18,11 +18,12 @@
 #include "pdt/DetectedPersonArray.h"
 #include "pdt/MBOTpersonGTData.h"
 #include "pdt/TrackedPersonArray.h"
-#include "param_loading.h"
+#include "pdt/ros/param_loading.h"
 #include "pdt/core/odometry_history.h"
 #include "pdt/core/tracker.h"
-#include "tracker_msgs.h"
-#include "tracking_session.h"
+#include "pdt/ros/markers.h"
+#include "pdt/ros/tracker_msgs.h"
+#include "pdt/ros/tracking_session.h"
 
 namespace pdt {
 
@@ -86,7 +87,8 @@ class TrackerNodelet : public nodelet::Nodelet {
     const TrackerNodeOptions& o = session_->options();
     if (o.use_tf_odom) {
       try {
-        const auto tf = tf_buffer_->lookupTransform(o.odom_frame, o.base_frame, stamp);
+        const auto tf = tf_buffer_->lookupTransform(o.odom_frame, o.base_frame, stamp,
+                                                    ros::Duration(o.tf_timeout));
         out.pose = Pose2D{tf.transform.translation.x, tf.transform.translation.y,
                           yawOf(tf.transform.rotation)};
         out.valid = true;

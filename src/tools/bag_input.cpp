@@ -17,8 +17,8 @@
 #include <utility>
 
 #include "pdt/core/depth_image.h"
-#include "../nodelets/ros_conversions.h"
-#include "../nodelets/tracker_msgs.h"
+#include "pdt/ros/ros_conversions.h"
+#include "pdt/ros/tracker_msgs.h"
 
 // The leading fields of sensor_msgs/Image, read without copying the pixels: rosbag accepts
 // any type whose MD5Sum is "*", and deserialisation stops after the fields read.

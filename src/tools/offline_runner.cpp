@@ -23,7 +23,7 @@
 #include "pipeline.h"
 #include "progress.h"
 #include "run_output.h"
-#include "../nodelets/tracker_msgs.h"
+#include "pdt/ros/tracker_msgs.h"
 
 #ifndef PDT_CONFIG_DIR
 #define PDT_CONFIG_DIR "config"

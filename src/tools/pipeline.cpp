@@ -6,7 +6,7 @@
 #include <chrono>
 #include <stdexcept>
 
-#include "../nodelets/ros_conversions.h"
+#include "pdt/ros/ros_conversions.h"
 
 namespace pdt {
 
@@ -149,8 +149,15 @@ std::optional<FrameOutput> Pipeline::process(const RgbdFrame& frame, const Odome
   out.detections.header.stamp = dm.header.stamp;
   out.detections.header.frame_id = config_.node.base_frame;
   out.detections.camera_frame_id = dm.header.frame_id;
+  const auto view = [&](const Eigen::Isometry3f& T_base_camera) {
+    fieldOfViewToMsg(cameraFieldOfView(T_base_camera, k, static_cast<int>(dm.width),
+                                       config_.depth_range.min_depth,
+                                       config_.depth_range.max_depth, FieldOfView{}),
+                     out.detections);
+  };
   if (detector_) {
     const PersonDetectionResult res = detector_->detect(bgr_, depth_m_, k, mount, index, dm.header.stamp.toSec());
+    view(res.T_base_camera);
     rec.n_blobs = static_cast<int>(res.blobs.accepted.size() + res.blobs.rejected.size());
     rec.n_accepted = static_cast<int>(res.blobs.accepted.size());
     rec.haar_requested = res.haar_requested;
@@ -167,7 +174,9 @@ std::optional<FrameOutput> Pipeline::process(const RgbdFrame& frame, const Odome
   } else {
     // The baselines have no floor estimate of their own: the configured mounting stands in
     // when mounting_source is none.
-    detectBaseline(bgr_, depth_m_, k, mount ? *mount : config_.camera.mounting(), out);
+    const Eigen::Isometry3f T = mount ? *mount : config_.camera.mounting();
+    detectBaseline(bgr_, depth_m_, k, T, out);
+    view(T);
   }
   const auto t_track = Clock::now();
   out.outcome = session_.process(out.detections, odom);

@@ -10,12 +10,12 @@
 #include <string>
 
 #include "bag_input.h"
-#include "../nodelets/param_loading.h"
+#include "pdt/ros/param_loading.h"
 #include "pdt/core/baseline_detectors.h"
 #include "pdt/core/depth_image.h"
 #include "pdt/core/person_detector.h"
 #include "run_output.h"
-#include "../nodelets/tracking_session.h"
+#include "pdt/ros/tracking_session.h"
 
 namespace pdt {
 

@@ -9,7 +9,7 @@
 #include <cstdlib>
 #include <string>
 
-#include "../../src/nodelets/param_loading.h"
+#include "pdt/ros/param_loading.h"
 
 namespace pdt_test {
 

@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "../../src/nodelets/ros_conversions.h"
+#include "pdt/ros/ros_conversions.h"
 
 namespace {
 

@@ -4,8 +4,8 @@
 
 #include <cmath>
 
-#include "../../src/nodelets/ros_conversions.h"
-#include "../../src/nodelets/tracker_msgs.h"
+#include "pdt/ros/ros_conversions.h"
+#include "pdt/ros/tracker_msgs.h"
 #include "shipped_config.h"
 
 namespace {
@@ -24,8 +24,7 @@ pdt::PersonDetection detection(pdt::BodyExtent extent, double width, double heig
 }
 
 pdt::Detection viaMessage(const pdt::PersonDetection& d) {
-  return pdt::tracker_msgs::toDetection(pdt::detectionToMsg(d, 0),
-                                        pdt_test::shippedConfig().node.camera_fx);
+  return pdt::tracker_msgs::toDetection(pdt::detectionToMsg(d, 0));
 }
 
 TEST(BodyExtent, MetricSizeAndExtentSurviveTheMessage) {
@@ -35,11 +34,12 @@ TEST(BodyExtent, MetricSizeAndExtentSurviveTheMessage) {
   EXPECT_NEAR(d.height, 0.62, 1e-6);
 }
 
-TEST(BodyExtent, WithoutMetricSizeTheBoxAtItsDepthIsUsed) {
-  pdt::PersonDetection p = detection(pdt::BodyExtent::kFullBody, NAN, NAN);
-  const pdt::Detection d = viaMessage(p);
-  const double fx = pdt_test::shippedConfig().node.camera_fx;
-  EXPECT_NEAR(d.height, 150 * 2.5 / fx, 1e-6);
+// The pixel box is no size: turning it into metres would need the camera's focal length,
+// which the tracker has no business keeping a copy of (camera_info is the one source).
+TEST(BodyExtent, WithoutMetricSizeTheDetectionHasNoSize) {
+  const pdt::Detection d = viaMessage(detection(pdt::BodyExtent::kFullBody, NAN, NAN));
+  EXPECT_TRUE(std::isnan(d.width));
+  EXPECT_TRUE(std::isnan(d.height));
 }
 
 // 8 HOG frames start and confirm a track of a 1.75 m body; then HOG fails and Haar sees the

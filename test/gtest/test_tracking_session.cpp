@@ -9,7 +9,7 @@
 #include <functional>
 #include <vector>
 
-#include "../../src/nodelets/tracking_session.h"
+#include "pdt/ros/tracking_session.h"
 #include "pdt/core/engaged_track.h"
 #include "shipped_config.h"
 

@@ -32,7 +32,7 @@ struct BlobFilterParams {
   float min_height = 0.4f;      // m visible (default 0.4: torso only, legs occluded)
   float max_height = 2.2f;      // m visible (default 2.2)
   float min_width = 0.15f;      // m (default 0.15: a person side-on, partly hidden)
-  float max_width = 0.9f;       // m, one person with arms out (default 0.9)
+  float max_width = 1.9f;       // m, arms spread: arm span ~ stature (default 1.9)
   float split_width = 0.55f;    // m; wider blobs are split when they show several heads (0.55)
   float max_group_width = 4.0f; // m; wider blobs are not split but rejected (default 4)
   float min_top_height = 0.95f; // m above floor (default 0.95: seated ~1.0-1.45 m)

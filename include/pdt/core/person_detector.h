@@ -122,6 +122,9 @@ struct PersonDetectionResult {
   std::vector<HogHit> hog;         // per accepted blob (score -inf if no window fitted)
   FloorEstimate floor;
   FloorTrackStatus floor_status;   // detect() only: how the floor was obtained
+  // base_link <- optical as used for the positions: the prior's x, y and yaw on the floor's
+  // height, pitch and roll (see detect()).
+  Eigen::Isometry3f T_base_camera = Eigen::Isometry3f::Identity();
   bool haar_requested = false;     // a fallback request was submitted for this frame
   std::optional<uint64_t> haar_frame;  // frame of the Haar result used, if any
   DetectorTimings timings;

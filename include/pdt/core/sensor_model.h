@@ -4,6 +4,9 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "pdt/core/camera.h"
 
 namespace pdt {
 
@@ -39,6 +42,13 @@ struct MeasurementNoise {
   // the visible surface (arm swing, gait, surface vs centre offset).
   double body = 0.05;             // m (default 0.05)
 };
+
+// The camera's view on the ground from what the detector used for a frame: the mounting
+// (base_link <- optical; its position and the optical axis's heading), the intrinsics'
+// horizontal half angle at `image_width` and the depth range. Margins keep `margins`' values.
+FieldOfView cameraFieldOfView(const Eigen::Isometry3f& T_base_camera, const CameraIntrinsics& k,
+                              int image_width, double min_range, double max_range,
+                              const FieldOfView& margins);
 
 // R (2x2, m^2) of a detection at p_base (base_link) seen from `mount`.
 Eigen::Matrix2d measurementCovariance(const Eigen::Vector2d& p_base, const CameraMount2D& mount,

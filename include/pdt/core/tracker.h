@@ -70,6 +70,10 @@ class Tracker {
   const std::vector<Track>& step(double time, const OdometryInput& odom,
                                  const std::vector<Detection>& detections);
 
+  // The camera's view for the coming steps (from the detector's message: mounting, camera_info
+  // and depth range), replacing params().fov; its margins are kept from params().
+  void setFieldOfView(const FieldOfView& fov);
+
   // Drops every track, the lost persons and the time/odometry history; ids keep counting.
   void reset();
 

@@ -1,6 +1,8 @@
 // What a depth stage needs to know about the camera besides the image: intrinsics (from
 // camera_info, else configured Kinect v1 defaults, as the real ISR bags have no camera_info)
-// and the mounting on base_link (from tf, else the configured height and tilt).
+// and the mounting on base_link (from tf, else the configured height and tilt), and the
+// depth range the sensor is trusted over (config/depth_metric.yaml, which the launch file
+// loads into every depth stage: one range for the whole graph).
 #pragma once
 
 #include <ros/ros.h>
@@ -15,15 +17,15 @@
 #include <optional>
 #include <string>
 
-#include "param_loading.h"
+#include "pdt/ros/param_loading.h"
 #include "pdt/core/camera.h"
 
 namespace pdt {
 
 class CameraContext {
  public:
-  // Reads the keys documented in config/camera.yaml from `pnh` and subscribes
-  // `camera_info` on `nh`.
+  // Reads the keys documented in config/camera.yaml and config/depth_metric.yaml from `pnh`
+  // and subscribes `camera_info` on `nh`.
   void init(ros::NodeHandle& nh, ros::NodeHandle& pnh, const std::string& log_name);
 
   // Intrinsics for an image of this size: the latest camera_info, else the fallback.
@@ -34,12 +36,14 @@ class CameraContext {
   std::optional<Eigen::Isometry3f> mounting(const std_msgs::Header& header);
 
   const std::string& baseFrame() const { return config_.base_frame; }
+  const DepthRange& depthRange() const { return range_; }
 
  private:
   void onCameraInfo(const sensor_msgs::CameraInfoConstPtr& info);
 
   std::string log_name_;
   CameraConfig config_;
+  DepthRange range_;
   std::mutex mutex_;
   sensor_msgs::CameraInfoConstPtr info_;
   bool warned_fallback_ = false;

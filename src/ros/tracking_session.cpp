@@ -1,9 +1,10 @@
-#include "tracking_session.h"
+#include "pdt/ros/tracking_session.h"
 
 #include <vector>
 
 #include "pdt/core/engaged_track.h"
-#include "tracker_msgs.h"
+#include "pdt/ros/ros_conversions.h"
+#include "pdt/ros/tracker_msgs.h"
 
 namespace pdt {
 
@@ -22,10 +23,14 @@ FrameOutcome TrackingSession::process(const DetectedPersonArray& msg, const Odom
   if (!msg.header.frame_id.empty() && msg.header.frame_id != options_.base_frame) {
     return FrameOutcome::kWrongFrame;
   }
+  if (const auto fov = fieldOfViewFromMsg(msg, tracker_->params().fov)) {
+    tracker_->setFieldOfView(*fov);
+    camera_view_given_ = true;
+  }
   std::vector<Detection> dets;
   dets.reserve(msg.detections.size());
   for (const DetectedPerson& d : msg.detections) {
-    dets.push_back(tracker_msgs::toDetection(d, options_.camera_fx));
+    dets.push_back(tracker_msgs::toDetection(d));
   }
   tracker_->step(t, odom, dets);
   // Here rather than in estimate(): engagement must follow every step, published or not.

@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <string>
 
-#include "param_reader.h"
+#include "pdt/ros/param_reader.h"
 #include "pdt/core/blob_filter.h"
 #include "pdt/core/camera.h"
 #include "pdt/core/depth_image.h"
@@ -31,9 +31,9 @@ struct TrackerNodeOptions {
   std::string base_frame = "base_link";
   std::string odom_frame = "odom";
   bool use_tf_odom = false;
+  double tf_timeout = 0.03;           // s, use_tf_odom's wait for the stamped transform
   double odom_stale_time = 0.5;       // s
   double reset_backwards_time = 1.0;  // s
-  double camera_fx = 525.0;           // px, metric blob size from the pixel box
   bool estimate_includes_coasting = true;
 };
 

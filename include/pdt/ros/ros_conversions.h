@@ -5,10 +5,12 @@
 #include <pdt/DepthBlob.h>
 #include <pdt/DepthBlobArray.h>
 #include <pdt/DetectedPerson.h>
+#include <pdt/DetectedPersonArray.h>
 #include <cv_bridge/cv_bridge.h>
 #include <sensor_msgs/CameraInfo.h>
 #include <sensor_msgs/Image.h>
 
+#include <optional>
 #include <string>
 
 #include "pdt/core/blob_filter.h"
@@ -16,6 +18,7 @@
 #include "pdt/core/depth_image.h"
 #include "pdt/core/person_detector.h"
 #include "pdt/core/plane_fit.h"
+#include "pdt/core/sensor_model.h"
 
 namespace pdt {
 
@@ -27,6 +30,13 @@ FloorEstimate floorFromMsg(const DepthBlobArray& msg);
 
 // A detection as published (position in base_link, covariance row-major, bbox in pixels).
 DetectedPerson detectionToMsg(const PersonDetection& detection, uint32_t detection_id);
+
+// The camera's view on the ground (DetectedPersonArray's camera_pose and fov_* fields).
+// fieldOfViewFromMsg: nullopt when the message carries none (fov_half_angle not > 0) or a
+// non-finite value; margins come from `margins`.
+void fieldOfViewToMsg(const FieldOfView& fov, DetectedPersonArray& msg);
+std::optional<FieldOfView> fieldOfViewFromMsg(const DetectedPersonArray& msg,
+                                              const FieldOfView& margins);
 
 // Intrinsics of an image of `width` x `height` from its CameraInfo (K, scaled when the
 // info was calibrated at another resolution). Throws std::invalid_argument when K is

@@ -1,4 +1,4 @@
-#include "ros_conversions.h"
+#include "pdt/ros/ros_conversions.h"
 
 #include <sensor_msgs/image_encodings.h>
 
@@ -93,6 +93,32 @@ DetectedPerson detectionToMsg(const PersonDetection& d, uint32_t detection_id) {
     m.appearance.assign(h, h + d.appearance.total());
   }
   return m;
+}
+
+void fieldOfViewToMsg(const FieldOfView& fov, DetectedPersonArray& msg) {
+  msg.camera_pose.x = fov.mount.x;
+  msg.camera_pose.y = fov.mount.y;
+  msg.camera_pose.theta = fov.mount.yaw;
+  msg.fov_half_angle = static_cast<float>(fov.half_angle_deg * M_PI / 180.0);
+  msg.fov_min_range = static_cast<float>(fov.min_range);
+  msg.fov_max_range = static_cast<float>(fov.max_range);
+}
+
+std::optional<FieldOfView> fieldOfViewFromMsg(const DetectedPersonArray& msg,
+                                              const FieldOfView& margins) {
+  const bool finite = std::isfinite(msg.camera_pose.x) && std::isfinite(msg.camera_pose.y) &&
+                      std::isfinite(msg.camera_pose.theta) && std::isfinite(msg.fov_min_range) &&
+                      std::isfinite(msg.fov_max_range);
+  if (!(msg.fov_half_angle > 0.0f && msg.fov_half_angle < M_PI / 2) || !finite ||
+      !(msg.fov_max_range > msg.fov_min_range)) {
+    return std::nullopt;
+  }
+  FieldOfView f = margins;
+  f.mount = CameraMount2D{msg.camera_pose.x, msg.camera_pose.y, msg.camera_pose.theta};
+  f.half_angle_deg = msg.fov_half_angle * 180.0 / M_PI;
+  f.min_range = msg.fov_min_range;
+  f.max_range = msg.fov_max_range;
+  return f;
 }
 
 CameraIntrinsics intrinsicsFromCameraInfo(const sensor_msgs::CameraInfo& info, uint32_t width,

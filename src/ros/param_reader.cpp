@@ -1,4 +1,4 @@
-#include "param_reader.h"
+#include "pdt/ros/param_reader.h"
 
 #include <sstream>
 #include <stdexcept>

@@ -1,11 +1,11 @@
-#include "camera_context.h"
+#include "pdt/ros/camera_context.h"
 
 #include <tf2_eigen/tf2_eigen.h>
 
 #include <cmath>
 #include <exception>
 
-#include "ros_conversions.h"
+#include "pdt/ros/ros_conversions.h"
 
 namespace pdt {
 
@@ -16,6 +16,17 @@ void CameraContext::init(ros::NodeHandle& nh, ros::NodeHandle& pnh, const std::s
   } catch (const std::exception& e) {
     ROS_ERROR("[%s] %s; using the default camera configuration", log_name_.c_str(), e.what());
     config_ = CameraConfig{};
+  }
+  try {
+    range_ = loadDepthRange(NodeHandleParams(pnh));
+  } catch (const std::exception& e) {
+    ROS_ERROR("[%s] %s; using the default depth range", log_name_.c_str(), e.what());
+    range_ = DepthRange{};
+  }
+  if (!(range_.min_depth > 0.0f && range_.max_depth > range_.min_depth)) {
+    ROS_ERROR("[%s] invalid depth range [%f, %f] m; using [%f, %f]", log_name_.c_str(),
+              range_.min_depth, range_.max_depth, DepthRange{}.min_depth, DepthRange{}.max_depth);
+    range_ = DepthRange{};
   }
   info_sub_ = nh.subscribe("camera_info", 1, &CameraContext::onCameraInfo, this);
   if (config_.mounting_source == "tf") {

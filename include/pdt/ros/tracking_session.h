@@ -12,7 +12,7 @@
 
 #include "pdt/DetectedPersonArray.h"
 #include "pdt/MBOTpersonGTData.h"
-#include "param_loading.h"
+#include "pdt/ros/param_loading.h"
 #include "pdt/core/tracker.h"
 
 namespace pdt {
@@ -28,7 +28,8 @@ class TrackingSession {
  public:
   TrackingSession(const TrackerParams& params, const TrackerNodeOptions& options);
 
-  // One detection message with the odometry pose at its stamp (invalid = none).
+  // One detection message with the odometry pose at its stamp (invalid = none). The
+  // message's camera view (camera_pose, fov_*) replaces the tracker's field of view.
   FrameOutcome process(const DetectedPersonArray& msg, const OdometryInput& odom);
 
   // The engaged person (pdt/core/engaged_track.h: kept while the track exists, else the nearest
@@ -40,6 +41,10 @@ class TrackingSession {
   // The engaged track's id, 0 = nobody (the runner writes it beside the estimate).
   std::uint32_t engagedId() const { return engaged_id_; }
 
+  // Whether any message so far carried the camera's view; until one does the tracker uses
+  // the core's default field of view (a Kinect v1 at the default mount).
+  bool cameraViewGiven() const { return camera_view_given_; }
+
   const Tracker& tracker() const { return *tracker_; }
   const TrackerNodeOptions& options() const { return options_; }
 
@@ -48,6 +53,7 @@ class TrackingSession {
   TrackerNodeOptions options_;
   Pose2D last_odom_;
   std::uint32_t engaged_id_ = 0;
+  bool camera_view_given_ = false;
 };
 
 }  // namespace pdt

@@ -1,4 +1,4 @@
-#include "param_loading.h"
+#include "pdt/ros/param_loading.h"
 
 #include <cmath>
 #include <stdexcept>
@@ -153,14 +153,6 @@ TrackerParams loadTrackerParams(const ParamReader& r) {
   r.get("lateral_noise_per_m", p.measurement.lateral_per_m);
   r.get("body_noise", p.measurement.body);
   FieldOfView& f = p.fov;
-  double yaw_deg = f.mount.yaw * 180.0 / M_PI;
-  r.get("camera_x", f.mount.x);
-  r.get("camera_y", f.mount.y);
-  r.get("camera_yaw_deg", yaw_deg);
-  f.mount.yaw = yaw_deg * M_PI / 180.0;
-  r.get("fov_half_angle_deg", f.half_angle_deg);
-  r.get("fov_min_range", f.min_range);
-  r.get("fov_max_range", f.max_range);
   r.get("fov_margin_deg", f.margin_deg);
   r.get("fov_margin_range", f.margin_range);
   r.get("ego_motion", p.ego_motion);
@@ -174,9 +166,9 @@ TrackerNodeOptions loadTrackerNodeOptions(const ParamReader& r) {
   r.get("base_frame", o.base_frame);
   r.get("odom_frame", o.odom_frame);
   r.get("use_tf_odom", o.use_tf_odom);
+  r.get("tf_timeout", o.tf_timeout);
   r.get("odom_stale_time", o.odom_stale_time);
   r.get("reset_backwards_time", o.reset_backwards_time);
-  r.get("camera_fx", o.camera_fx);
   r.get("estimate_includes_coasting", o.estimate_includes_coasting);
   return o;
 }
