@@ -14,7 +14,7 @@ endif()
 
 set(PDT_CATKIN_DEPS
   roscpp roslib nodelet pluginlib cv_bridge image_transport message_filters sensor_msgs nav_msgs
-  geometry_msgs std_msgs visualization_msgs tf2 tf2_eigen tf2_ros tf2_geometry_msgs rosbag diagnostic_msgs)
+  geometry_msgs std_msgs visualization_msgs tf2 tf2_eigen tf2_ros tf2_geometry_msgs rosbag diagnostic_msgs diagnostic_updater)
 find_package(catkin REQUIRED COMPONENTS ${PDT_CATKIN_DEPS} message_generation)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc objdetect)
 find_package(Eigen3 REQUIRED)
@@ -113,7 +113,7 @@ if(CATKIN_ENABLE_TESTING)
   # Tier 1: one gtest binary per test/gtest/test_*.cpp, on the core library, no master.
   file(GLOB PDT_GTESTS CONFIGURE_DEPENDS test/gtest/test_*.cpp)
   list(FILTER PDT_GTESTS EXCLUDE REGEX
-    "/test_(bag_input|ros_conversions|person_detector|segmentation_real|tracking_session)[^/]*\\.cpp$")
+    "/test_(bag_input|ros_|person_detector|segmentation_real|tracking_session)[^/]*\\.cpp$")
   foreach(test_source ${PDT_GTESTS})
     get_filename_component(test_name ${test_source} NAME_WE)
     catkin_add_gtest(pdt_${test_name} ${test_source})
@@ -127,7 +127,7 @@ if(CATKIN_ENABLE_TESTING)
   # (test_bag_input*.cpp, compiled with src/tools/bag_input.cpp), and the real-frame tests
   # that load the shipped config/*.yaml through the nodelets' parameter loading, and the
   # tracker nodelet's TrackingSession (test_tracking_session*.cpp: the estimate's target).
-  file(GLOB PDT_GLUE_GTESTS CONFIGURE_DEPENDS test/gtest/test_ros_conversions*.cpp
+  file(GLOB PDT_GLUE_GTESTS CONFIGURE_DEPENDS test/gtest/test_ros_*.cpp
     test/gtest/test_bag_input*.cpp test/gtest/test_person_detector*.cpp
     test/gtest/test_segmentation_real*.cpp test/gtest/test_tracking_session*.cpp)
   foreach(test_source ${PDT_GLUE_GTESTS})

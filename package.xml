@@ -32,6 +32,7 @@
   <depend>tf2_geometry_msgs</depend>
   <depend>rosbag</depend>
   <depend>diagnostic_msgs</depend>
+  <depend>diagnostic_updater</depend>
   <depend>libopencv-dev</depend>
   <depend>eigen</depend>
   <depend>yaml-cpp</depend>

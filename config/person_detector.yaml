@@ -66,6 +66,13 @@ head_shoulders:
   # With a floor known, the head's top at least this high, metres (default 1.0: a seated
   # adult's is 1.1-1.3 m; chair backrests and couch backs are lower).
   min_top_height: 1.0
+# Graph only (the runner pairs by its --pair-tolerance): pdt's own topics (depth_metric,
+# blobs_accepted, blobs_rejected) share the depth image's stamp and are paired exactly; the
+# driver's colour image is the one captured nearest in time, at most rgb_max_offset from
+# the depth's stamp, seconds (default 0.05: openni2 / freenect run the two streams
+# unsynchronised, so stamps are up to half a frame apart, 17 ms at 30 Hz, 33 ms at 15 Hz).
+# A depth frame without such a colour image is dropped and counted on /diagnostics.
+rgb_max_offset: 0.05
 # OpenCV threads for the whole manager process, cv::setNumThreads (default -1: leave
 # OpenCV's setting alone). It is process-wide, so it changes every nodelet in the manager,
 # a camera driver's included; 1 removes the thread pool's multi-ms spikes on small per-blob

@@ -135,6 +135,10 @@ PersonDetector::PersonDetector(const PersonDetectorParams& params, HaarDetectFn 
   }
 }
 
+uint64_t PersonDetector::haarDroppedRequests() const {
+  return haar_ ? haar_->droppedRequests() : 0;
+}
+
 PersonDetection PersonDetector::makeDetection(DetectorLayer layer, double confidence,
                                               const Eigen::Vector3f& p_cam, const cv::Rect& bbox,
                                               int blob) const {

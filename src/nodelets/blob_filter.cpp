@@ -12,6 +12,8 @@
 
 #include <cv_bridge/cv_bridge.h>
 
+#include <atomic>
+#include <cstddef>
 #include <exception>
 #include <memory>
 
@@ -20,6 +22,7 @@
 #include "pdt/core/blob_filter.h"
 #include "pdt/core/depth_image.h"
 #include "pdt/ros/ros_conversions.h"
+#include "pdt/ros/stage_diagnostics.h"
 
 namespace pdt {
 
@@ -38,6 +41,11 @@ class BlobFilterNodelet : public nodelet::Nodelet {
       params_ = BlobFilterParams{};
     }
     camera_.init(nh, pnh, getName());
+    diag_.init(nh, pnh, getName(), "blob_filter",
+               [this](diagnostic_updater::DiagnosticStatusWrapper& d) {
+                 d.add("blobs_in_last_frame", blobs_in_.load());
+                 d.add("accepted_in_last_frame", accepted_.load());
+               });
     accepted_pub_ = nh.advertise<DepthBlobArray>("blobs_accepted", 5);
     rejected_pub_ = nh.advertise<DepthBlobArray>("blobs_rejected", 5);
     depth_sub_.subscribe(nh, "depth", 5);
@@ -51,7 +59,7 @@ class BlobFilterNodelet : public nodelet::Nodelet {
   void onFrame(const sensor_msgs::ImageConstPtr& depth, const sensor_msgs::ImageConstPtr& labels,
                const DepthBlobArrayConstPtr& blobs) {
     try {
-      process(depth, labels, blobs);
+      diag_.frame("unusable depth, labels or blobs", [&] { process(depth, labels, blobs); });
     } catch (const std::exception& e) {
       NODELET_ERROR_THROTTLE(5.0, "frame on %s skipped: %s", blobs_sub_.getTopic().c_str(),
                              e.what());
@@ -66,6 +74,7 @@ class BlobFilterNodelet : public nodelet::Nodelet {
                              "encoding and 32SC1. Frame skipped.", depth->encoding.c_str(),
                              depth_sub_.getTopic().c_str(), labels->encoding.c_str(),
                              labels_sub_.getTopic().c_str());
+      diag_.skipped("wrong encoding");
       return;
     }
     toMetricDepth(cv_bridge::toCvShare(depth)->image, *encoding, camera_.depthRange(), metric_);
@@ -84,11 +93,15 @@ class BlobFilterNodelet : public nodelet::Nodelet {
     }
     for (const Blob& b : result.accepted) accepted->blobs.push_back(blobToMsg(b, BlobRejection::kNone));
     for (const RejectedBlob& r : result.rejected) rejected->blobs.push_back(blobToMsg(r.blob, r.reason));
+    blobs_in_ = result.accepted.size() + result.rejected.size();
+    accepted_ = result.accepted.size();
     accepted_pub_.publish(accepted);
     rejected_pub_.publish(rejected);
   }
 
   BlobFilterParams params_;
+  StageDiagnostics diag_;
+  std::atomic<size_t> blobs_in_{0}, accepted_{0};
   CameraContext camera_;
   cv::Mat metric_;
   SegmentationResult seg_;

@@ -8,11 +8,14 @@
 #include <sensor_msgs/Image.h>
 #include <sensor_msgs/image_encodings.h>
 
+#include <atomic>
+#include <cstdint>
 #include <exception>
 
 #include "pdt/core/depth_image.h"
 #include "pdt/ros/param_loading.h"
 #include "pdt/ros/ros_conversions.h"
+#include "pdt/ros/stage_diagnostics.h"
 
 namespace pdt {
 
@@ -32,6 +35,12 @@ class DepthMetricNodelet : public nodelet::Nodelet {
                     range_.max_depth, DepthRange{}.min_depth, DepthRange{}.max_depth);
       range_ = DepthRange{};
     }
+    diag_.init(nh, pnh, getName(), "depth_metric",
+               [this](diagnostic_updater::DiagnosticStatusWrapper& d) {
+                 d.add("min_depth_m", range_.min_depth);
+                 d.add("max_depth_m", range_.max_depth);
+                 d.add("frames_without_valid_depth", empty_frames_.load());
+               });
     pub_ = nh.advertise<sensor_msgs::Image>("depth_metric", 5);
     // Always subscribed: downstream trackers must not see gaps caused by lazy subscription.
     sub_ = nh.subscribe("depth", 5, &DepthMetricNodelet::onDepth, this);
@@ -39,7 +48,7 @@ class DepthMetricNodelet : public nodelet::Nodelet {
 
   void onDepth(const sensor_msgs::ImageConstPtr& msg) {
     try {
-      convertAndPublish(msg);
+      diag_.frame("unusable depth image", [&] { convertAndPublish(msg); });
     } catch (const std::exception& e) {
       NODELET_ERROR_THROTTLE(5.0, "depth frame on %s skipped: %s", sub_.getTopic().c_str(),
                              e.what());
@@ -63,6 +72,7 @@ class DepthMetricNodelet : public nodelet::Nodelet {
     cv::Mat metric(out->height, out->width, CV_32FC1, out->data.data(), out->step);
     const DepthStats stats = toMetricDepth(raw.image->image, raw.encoding, range_, metric);
     if (stats.valid_pixels == 0) {
+      ++empty_frames_;
       NODELET_WARN_THROTTLE(10.0, "depth frame on %s has no valid pixel in [%.2f, %.2f] m",
                             sub_.getTopic().c_str(), range_.min_depth, range_.max_depth);
     }
@@ -70,6 +80,8 @@ class DepthMetricNodelet : public nodelet::Nodelet {
   }
 
   DepthRange range_;
+  StageDiagnostics diag_;
+  std::atomic<uint64_t> empty_frames_{0};
   ros::Subscriber sub_;
   ros::Publisher pub_;
 };

@@ -4,7 +4,7 @@
 // wall or furniture. Publishes persons in base_link with covariance and the layer that fired.
 #include <cv_bridge/cv_bridge.h>
 #include <message_filters/subscriber.h>
-#include <message_filters/sync_policies/approximate_time.h>
+#include <message_filters/sync_policies/exact_time.h>
 #include <message_filters/synchronizer.h>
 #include <nodelet/nodelet.h>
 #include <pdt/DepthBlobArray.h>
@@ -16,6 +16,8 @@
 
 #include <opencv2/core.hpp>
 
+#include <atomic>
+#include <cstddef>
 #include <exception>
 #include <memory>
 
@@ -24,12 +26,21 @@
 #include "pdt/core/depth_image.h"
 #include "pdt/core/person_detector.h"
 #include "pdt/ros/ros_conversions.h"
+#include "pdt/ros/stage_diagnostics.h"
+#include "pdt/ros/stamp_pairing.h"
 
 namespace pdt {
 
 class DetectorNodelet : public nodelet::Nodelet {
-  using Policy = message_filters::sync_policies::ApproximateTime<
-      sensor_msgs::Image, sensor_msgs::Image, DepthBlobArray, DepthBlobArray>;
+  // pdt's own topics carry the depth image's stamp: paired exactly. The driver's colour
+  // image is paired by nearest stamp (StampPairer).
+  using Policy = message_filters::sync_policies::ExactTime<sensor_msgs::Image, DepthBlobArray,
+                                                           DepthBlobArray>;
+  struct DepthFrame {
+    sensor_msgs::ImageConstPtr depth;
+    DepthBlobArrayConstPtr accepted, rejected;
+  };
+  using Pairer = StampPairer<DepthFrame, sensor_msgs::ImageConstPtr>;
 
  private:
   void onInit() override {
@@ -59,14 +70,56 @@ class DetectorNodelet : public nodelet::Nodelet {
       params.use_haar = false;
       detector_ = std::make_unique<PersonDetector>(params);
     }
+    double max_offset = 0.05;
+    pnh.param("rgb_max_offset", max_offset, max_offset);
+    pairer_ = std::make_unique<Pairer>(
+        [](const DepthFrame& f) { return f.depth->header.stamp; },
+        [](const sensor_msgs::ImageConstPtr& c) { return c->header.stamp; }, max_offset);
+    diag_.init(nh, pnh, getName(), "detector",
+               [this](diagnostic_updater::DiagnosticStatusWrapper& d) {
+                 d.add("persons_in_last_frame", persons_.load());
+                 d.add("haar_layer", haar_enabled_ ? "on" : "off");
+                 d.add("haar_requests_replaced", detector_->haarDroppedRequests());
+                 d.add("rgb_max_offset_s", pairer_->maxOffset());
+               });
+    haar_enabled_ = params.use_haar;
     pub_ = nh.advertise<DetectedPersonArray>("detections", 5);
-    rgb_sub_.subscribe(nh, "rgb", 5);
+    rgb_sub_ = nh.subscribe("rgb", 5, &DetectorNodelet::onColour, this);
     depth_sub_.subscribe(nh, "depth", 5);
     accepted_sub_.subscribe(nh, "blobs_accepted", 5);
     rejected_sub_.subscribe(nh, "blobs_rejected", 5);
     sync_ = std::make_unique<message_filters::Synchronizer<Policy>>(
-        Policy(10), rgb_sub_, depth_sub_, accepted_sub_, rejected_sub_);
-    sync_->registerCallback(&DetectorNodelet::onFrame, this);
+        Policy(10), depth_sub_, accepted_sub_, rejected_sub_);
+    sync_->registerCallback(&DetectorNodelet::onDepthFrame, this);
+  }
+
+  // Both callbacks run on this nodelet's single-threaded queue: the pairer needs no lock.
+  void onDepthFrame(const sensor_msgs::ImageConstPtr& depth,
+                    const DepthBlobArrayConstPtr& accepted,
+                    const DepthBlobArrayConstPtr& rejected) {
+    pairer_->addFrame({depth, accepted, rejected}, pairedCallback(), droppedCallback());
+  }
+
+  void onColour(const sensor_msgs::ImageConstPtr& rgb) {
+    pairer_->addColour(rgb, pairedCallback(), droppedCallback());
+  }
+
+  Pairer::OnPair pairedCallback() {
+    return [this](const DepthFrame& f, const sensor_msgs::ImageConstPtr& rgb) {
+      onFrame(rgb, f.depth, f.accepted, f.rejected);
+    };
+  }
+
+  Pairer::OnDrop droppedCallback() {
+    return [this](const DepthFrame& f, Pairer::Drop why) {
+      const char* reason = why == Pairer::Drop::kNoColourInTime
+                               ? "no colour image within rgb_max_offset"
+                               : "colour image late or missing";
+      diag_.frameIn();
+      diag_.skipped(reason);
+      NODELET_WARN_THROTTLE(5.0, "depth frame at %.3f dropped: %s (%s)",
+                            f.depth->header.stamp.toSec(), reason, rgb_sub_.getTopic().c_str());
+    };
   }
 
   static void resolveModelPath(std::string& path) {
@@ -76,7 +129,7 @@ class DetectorNodelet : public nodelet::Nodelet {
   void onFrame(const sensor_msgs::ImageConstPtr& rgb, const sensor_msgs::ImageConstPtr& depth,
                const DepthBlobArrayConstPtr& accepted, const DepthBlobArrayConstPtr& rejected) {
     try {
-      process(rgb, depth, accepted, rejected);
+      diag_.frame("unusable colour or depth image", [&] { process(rgb, depth, accepted, rejected); });
     } catch (const std::exception& e) {
       NODELET_ERROR_THROTTLE(5.0, "frame on %s skipped: %s", rgb_sub_.getTopic().c_str(), e.what());
     }
@@ -89,6 +142,7 @@ class DetectorNodelet : public nodelet::Nodelet {
                              "expected). Frame skipped.", rgb_sub_.getTopic().c_str(), rgb->width,
                              rgb->height, depth_sub_.getTopic().c_str(), depth->width,
                              depth->height);
+      diag_.skipped("colour and depth sizes differ");
       return;
     }
     // toBgr8: bgr8 is used in place; rgb8, mono8 and bayer_*8 are converted once. It and
@@ -120,6 +174,7 @@ class DetectorNodelet : public nodelet::Nodelet {
     for (const PersonDetection& d : result.persons) {
       out->detections.push_back(detectionToMsg(d, static_cast<uint32_t>(out->detections.size())));
     }
+    persons_ = out->detections.size();
     pub_.publish(out);
   }
 
@@ -127,7 +182,11 @@ class DetectorNodelet : public nodelet::Nodelet {
   std::unique_ptr<PersonDetector> detector_;
   uint64_t frame_ = 0;
   cv::Mat metric_;
-  message_filters::Subscriber<sensor_msgs::Image> rgb_sub_;
+  ros::Subscriber rgb_sub_;
+  std::unique_ptr<Pairer> pairer_;
+  StageDiagnostics diag_;
+  std::atomic<size_t> persons_{0};
+  bool haar_enabled_ = false;
   message_filters::Subscriber<sensor_msgs::Image> depth_sub_;
   message_filters::Subscriber<DepthBlobArray> accepted_sub_;
   message_filters::Subscriber<DepthBlobArray> rejected_sub_;

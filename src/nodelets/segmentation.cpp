@@ -1,7 +1,6 @@
 // pdt/Segmentation: depth -> candidate 3D blobs (paper section 3.1, `paper` or `robust`
 // mode). Publishes every region's statistics and the working-resolution label image the
 // blob filter needs to split blobs; no colour is used, so lighting cannot affect it.
-#include <diagnostic_msgs/DiagnosticArray.h>
 #include <nodelet/nodelet.h>
 #include <pdt/DepthBlobArray.h>
 #include <pluginlib/class_list_macros.hpp>
@@ -11,10 +10,14 @@
 
 #include <cv_bridge/cv_bridge.h>
 
+#include <cmath>
 #include <exception>
+#include <mutex>
+#include <string>
 
 #include "pdt/ros/camera_context.h"
 #include "pdt/ros/param_loading.h"
+#include "pdt/ros/stage_diagnostics.h"
 #include "pdt/core/blob.h"
 #include "pdt/core/depth_image.h"
 #include "pdt/core/segmentation.h"
@@ -35,7 +38,8 @@ class SegmentationNodelet : public nodelet::Nodelet {
     }
     camera_.init(nh, pnh, getName());
     tracker_ = FloorTracker(params_.floor_tracking);
-    diagnostics_pub_ = nh.advertise<diagnostic_msgs::DiagnosticArray>("/diagnostics", 5);
+    diag_.init(nh, pnh, getName(), "segmentation",
+               [this](diagnostic_updater::DiagnosticStatusWrapper& d) { addFloor(d); });
     blobs_pub_ = nh.advertise<DepthBlobArray>("blobs", 5);
     labels_pub_ = nh.advertise<sensor_msgs::Image>("labels", 5);
     depth_sub_ = nh.subscribe("depth", 5, &SegmentationNodelet::onDepth, this);
@@ -43,7 +47,7 @@ class SegmentationNodelet : public nodelet::Nodelet {
 
   void onDepth(const sensor_msgs::ImageConstPtr& msg) {
     try {
-      process(msg);
+      diag_.frame("unusable depth image", [&] { process(msg); });
     } catch (const std::exception& e) {
       NODELET_ERROR_THROTTLE(5.0, "depth frame on %s skipped: %s", depth_sub_.getTopic().c_str(),
                              e.what());
@@ -81,7 +85,7 @@ class SegmentationNodelet : public nodelet::Nodelet {
   }
 
   // The floor tracker's verdict on the mounting prior: a throttled warning when the fit
-  // overrules it, and the numbers on /diagnostics (1 Hz) for rqt / the robot monitor.
+  // overrules it; the numbers go into this stage's /diagnostics status (addFloor).
   void reportFloor(const std_msgs::Header& header) {
     const FloorTrackStatus& st = seg_.floor_status;
     if (st.prior_disagrees) {
@@ -93,54 +97,47 @@ class SegmentationNodelet : public nodelet::Nodelet {
       NODELET_WARN_THROTTLE(30.0, "no floor in view for %.0f s: back to the mounting prior",
                             params_.floor_tracking.hold_time);
     }
-    if ((header.stamp - last_diagnostics_).toSec() < 1.0 && header.stamp >= last_diagnostics_) {
-      return;
+    std::lock_guard<std::mutex> lock(floor_mutex_);
+    floor_ = st;
+    floor_frame_ = header.frame_id;
+  }
+
+  // The mounting / floor part of this stage's status (the updater's thread).
+  void addFloor(diagnostic_updater::DiagnosticStatusWrapper& d) {
+    std::lock_guard<std::mutex> lock(floor_mutex_);
+    const FloorTrackStatus& st = floor_;
+    if (st.prior_disagrees) {
+      d.mergeSummary(diagnostic_msgs::DiagnosticStatus::WARN,
+                     "floor disagrees with the mounting prior: " + describeFloorVsPrior(st));
     }
-    last_diagnostics_ = header.stamp;
-    auto arr = boost::make_shared<diagnostic_msgs::DiagnosticArray>();
-    arr->header.stamp = header.stamp;
-    diagnostic_msgs::DiagnosticStatus d;
-    d.name = getName() + ": camera mounting";
-    d.hardware_id = header.frame_id;
-    d.level = st.prior_disagrees ? diagnostic_msgs::DiagnosticStatus::WARN
-                                 : diagnostic_msgs::DiagnosticStatus::OK;
-    d.message = st.prior_disagrees ? "floor disagrees with the mounting prior: " +
-                                         describeFloorVsPrior(st)
-                                   : "floor consistent with the mounting prior";
-    if (!st.has_prior) d.message = "no mounting prior: floor from the depth image";
+    d.add("mounting", !st.has_prior        ? "no mounting prior: floor from the depth image"
+                      : st.prior_disagrees ? "floor disagrees with the prior"
+                                           : "floor consistent with the prior");
+    d.add("camera_frame", floor_frame_);
     const char* sources[] = {"none", "prior", "fitted", "held"};
-    const auto kv = [&d](const std::string& k, double v) {
-      diagnostic_msgs::KeyValue e;
-      e.key = k;
-      e.value = std::to_string(v);
-      d.values.push_back(e);
-    };
-    diagnostic_msgs::KeyValue src;
-    src.key = "source";
-    src.value = sources[static_cast<int>(st.source)];
-    d.values.push_back(src);
-    constexpr double kDeg = 180.0 / 3.14159265358979;
-    kv("camera_height_m", st.pose.height);
-    kv("pitch_deg", st.pose.pitch * kDeg);
-    kv("roll_deg", st.pose.roll * kDeg);
-    kv("sigma_height_m", st.sigma.x());
-    kv("sigma_pitch_deg", st.sigma.y() * kDeg);
-    kv("sigma_roll_deg", st.sigma.z() * kDeg);
+    d.add("floor_source", sources[static_cast<int>(st.source)]);
+    constexpr double kDeg = 180.0 / M_PI;
+    d.add("camera_height_m", st.pose.height);
+    d.add("pitch_deg", st.pose.pitch * kDeg);
+    d.add("roll_deg", st.pose.roll * kDeg);
+    d.add("sigma_height_m", st.sigma.x());
+    d.add("sigma_pitch_deg", st.sigma.y() * kDeg);
+    d.add("sigma_roll_deg", st.sigma.z() * kDeg);
     if (st.has_prior) {
-      kv("prior_error_height_m", st.prior_error.height);
-      kv("prior_error_pitch_deg", st.prior_error.pitch * kDeg);
-      kv("prior_error_roll_deg", st.prior_error.roll * kDeg);
+      d.add("prior_error_height_m", st.prior_error.height);
+      d.add("prior_error_pitch_deg", st.prior_error.pitch * kDeg);
+      d.add("prior_error_roll_deg", st.prior_error.roll * kDeg);
     }
-    kv("fits", st.fits);
-    arr->status.push_back(d);
-    diagnostics_pub_.publish(arr);
+    d.add("floor_fits", st.fits);
   }
 
   SegmentationParams params_;
   CameraContext camera_;
   FloorTracker tracker_;
-  ros::Time last_diagnostics_;
-  ros::Publisher diagnostics_pub_;
+  StageDiagnostics diag_;
+  std::mutex floor_mutex_;
+  FloorTrackStatus floor_;  // of the latest frame, for the diagnostics
+  std::string floor_frame_;
   cv::Mat metric_;          // reused per frame
   SegmentationResult seg_;  // reused per frame
   ros::Subscriber depth_sub_;

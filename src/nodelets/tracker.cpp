@@ -11,6 +11,7 @@
 #include <tf2_ros/transform_listener.h>
 
 #include <cmath>
+#include <cstdint>
 #include <exception>
 #include <memory>
 #include <mutex>
@@ -22,6 +23,7 @@
 #include "pdt/core/odometry_history.h"
 #include "pdt/core/tracker.h"
 #include "pdt/ros/markers.h"
+#include "pdt/ros/stage_diagnostics.h"
 #include "pdt/ros/tracker_msgs.h"
 #include "pdt/ros/tracking_session.h"
 
@@ -53,6 +55,8 @@ class TrackerNodelet : public nodelet::Nodelet {
     session_ = std::make_unique<TrackingSession>(p, o);
     odom_ = OdometryHistory(OdometryHistoryParams{o.odom_stale_time, o.reset_backwards_time, 5.0});
 
+    diag_.init(nh, pnh, getName(), "tracker",
+               [this](diagnostic_updater::DiagnosticStatusWrapper& d) { addStatus(d); });
     pub_tracks_ = nh.advertise<TrackedPersonArray>("tracks", 5);
     pub_tracks_odom_ = nh.advertise<TrackedPersonArray>("tracks_odom", 5);
     pub_markers_ = nh.advertise<visualization_msgs::MarkerArray>("markers", 5);
@@ -105,7 +109,7 @@ class TrackerNodelet : public nodelet::Nodelet {
 
   void onDetections(const DetectedPersonArrayConstPtr& msg) {
     try {
-      process(*msg);
+      diag_.frame("unusable detections", [&] { process(*msg); });
     } catch (const std::exception& e) {
       NODELET_ERROR_THROTTLE(5.0, "detections on %s skipped: %s", sub_dets_.getTopic().c_str(),
                              e.what());
@@ -122,19 +126,38 @@ class TrackerNodelet : public nodelet::Nodelet {
       case FrameOutcome::kOutOfOrder:
         NODELET_WARN_THROTTLE(5.0, "out-of-order or duplicate stamp %.3f on %s dropped", t,
                               sub_dets_.getTopic().c_str());
+        diag_.skipped("out-of-order stamp");
         return;
       case FrameOutcome::kWrongFrame:
         NODELET_ERROR_THROTTLE(5.0, "detections in frame '%s', expected '%s'; frame skipped",
                                msg.header.frame_id.c_str(), o.base_frame.c_str());
+        diag_.skipped("detections in another frame");
         return;
       case FrameOutcome::kReset:
         NODELET_WARN("time went back %.2f s on %s (bag restarted?): tracker reset", last - t,
                      sub_dets_.getTopic().c_str());
+        ++resets_;
         break;
       case FrameOutcome::kStepped:
         break;
     }
     const StepStatus& s = tracker.status();
+    {
+      std::lock_guard<std::mutex> lock(status_mutex_);
+      confirmed_ = tentative_ = coasting_ = 0;
+      for (const Track& tr : tracker.tracks()) {
+        if (tr.state == TrackState::kConfirmed) {
+          ++confirmed_;
+        } else if (tr.state == TrackState::kCoasting) {
+          ++coasting_;
+        } else {
+          ++tentative_;
+        }
+      }
+      odometry_missing_ += s.odometry_missing ? 1 : 0;
+      camera_view_given_ = session_->cameraViewGiven();
+      engaged_ = session_->engagedId();
+    }
     if (s.odometry_missing) {
       NODELET_WARN_THROTTLE(5.0, "odometry missing or older than %.2f s at %.3f; predicting "
                             "without ego-motion", o.odom_stale_time, t);
@@ -144,6 +167,23 @@ class TrackerNodelet : public nodelet::Nodelet {
                             sub_dets_.getTopic().c_str());
     }
     publish(msg.header.stamp, odom);
+  }
+
+  // This stage's own keys on /diagnostics (the updater's thread).
+  void addStatus(diagnostic_updater::DiagnosticStatusWrapper& d) {
+    std::lock_guard<std::mutex> lock(status_mutex_);
+    d.add("tracks_confirmed", confirmed_);
+    d.add("tracks_tentative", tentative_);
+    d.add("tracks_coasting", coasting_);
+    d.add("engaged_track_id", engaged_);
+    d.add("frames_without_odometry", odometry_missing_);
+    d.add("resets_time_went_back", resets_);
+    d.add("camera_view", camera_view_given_ ? "from the detections"
+                                             : "none in the detections: core default");
+    if (!camera_view_given_ && confirmed_ + tentative_ + coasting_ > 0) {
+      d.mergeSummary(diagnostic_msgs::DiagnosticStatus::WARN,
+                     "detections carry no camera view: default field of view in use");
+    }
   }
 
   void publish(const ros::Time& stamp, const OdometryInput& odom) {
@@ -179,6 +219,12 @@ class TrackerNodelet : public nodelet::Nodelet {
   }
 
   std::unique_ptr<TrackingSession> session_;
+  StageDiagnostics diag_;
+  std::mutex status_mutex_;
+  int confirmed_ = 0, tentative_ = 0, coasting_ = 0;
+  uint64_t odometry_missing_ = 0, resets_ = 0;
+  std::uint32_t engaged_ = 0;
+  bool camera_view_given_ = false;
   std::mutex odom_mutex_;
   OdometryHistory odom_;
   std::unique_ptr<tf2_ros::Buffer> tf_buffer_;

@@ -18,6 +18,7 @@ import unittest
 import numpy as np
 import rospy
 import rostest
+from diagnostic_msgs.msg import DiagnosticArray
 from graph_play import play_into_graph
 from pdt.msg import (
     DetectedPersonArray,
@@ -63,9 +64,18 @@ class PipelineTest(unittest.TestCase):
         rospy.Subscriber("/pdt/gt/persons", PersonGroundTruthArray, cls.keep(cls.gt), queue_size=50)
         rospy.Subscriber("/pdt/detections", DetectedPersonArray, cls.keep(cls.dets), queue_size=50)
         rospy.Subscriber("/pdt/tracks", TrackedPersonArray, cls.keep(cls.tracks), queue_size=50)
+        cls.diagnostics = {}
+        rospy.Subscriber("/diagnostics", DiagnosticArray, cls.keep_status, queue_size=50)
         rospy.Subscriber("/mbot_person_estimated_data", MBOTpersonGTData,
                          lambda m: cls.estimates.append(m), queue_size=50)
         play_into_graph(cls.bag, rospy.get_param("~rate"))
+
+    @classmethod
+    def keep_status(cls, msg):
+        with cls.lock:
+            for s in msg.status:
+                cls.diagnostics[s.name] = {kv.key: kv.value for kv in s.values}
+                cls.diagnostics[s.name]["_message"] = s.message
 
     @classmethod
     def keep(cls, table):
@@ -142,6 +152,25 @@ class PipelineTest(unittest.TestCase):
                                        np.array(mine).reshape(-1, 2), atol=2e-3)
             compared += 1
         self.assertGreater(compared, 100)
+
+
+
+    def test_5_every_stage_reports_on_diagnostics(self):
+        frames = len(self.gt)
+        for stage in ("depth_metric", "segmentation", "blob_filter", "detector", "tracker"):
+            found = [v for k, v in self.diagnostics.items() if k.endswith(stage)]
+            self.assertEqual(len(found), 1, f"{stage}: statuses {sorted(self.diagnostics)}")
+            status = found[0]
+            # The last report may precede the last frames by up to its 1 s period (15 frames).
+            self.assertGreaterEqual(int(status["frames_in"]), frames - 20, f"{stage}: {status}")
+            self.assertGreater(float(status["processing_median_ms"]), 0.0, stage)
+            self.assertIn("input_rate_hz", status)
+        self.assertIn(self.diagnostics_for("segmentation")["floor_source"], ("fitted", "held"))
+        self.assertEqual(self.diagnostics_for("tracker")["camera_view"], "from the detections")
+        self.assertEqual(self.diagnostics_for("detector")["haar_layer"], "on")
+
+    def diagnostics_for(self, stage):
+        return next(v for k, v in self.diagnostics.items() if k.endswith(stage))
 
 
 if __name__ == "__main__":

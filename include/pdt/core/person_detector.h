@@ -160,6 +160,9 @@ class PersonDetector {
 
   const PersonDetectorParams& params() const { return params_; }
 
+  // Asynchronous Haar requests replaced before the worker took them (0 without Haar).
+  uint64_t haarDroppedRequests() const;
+
  private:
   PersonDetection makeDetection(DetectorLayer layer, double confidence,
                                 const Eigen::Vector3f& p_cam, const cv::Rect& bbox,
