@@ -6,6 +6,8 @@
 <launch>
   <arg name="manager" default="pdt_manager"/>
   <arg name="start_manager" default="true"/>
+  <!-- e.g. "taskset -c 1" to pin the manager to one core (scripts/bench_live_latency.py) -->
+  <arg name="manager_prefix" default=""/>
   <arg name="rgb_topic" default="/mbot06/camera/rgb/image_raw"/>
   <arg name="depth_topic" default="/mbot06/camera/depth_registered/image_raw"/>
   <arg name="camera_info_topic" default="/mbot06/camera/depth_registered/camera_info"/>
@@ -16,7 +18,7 @@
   <arg name="tracker" default="true"/>
 
   <node if="$(arg start_manager)" pkg="nodelet" type="nodelet" name="$(arg manager)"
-        args="manager" output="screen"/>
+        args="manager" output="screen" launch-prefix="$(arg manager_prefix)"/>
 
   <group ns="pdt">
     <node pkg="nodelet" type="nodelet" name="depth_metric"

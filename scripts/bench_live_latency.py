@@ -1,0 +1,203 @@
+#!/usr/bin/env python3
+"""Live-graph latency: replays a bag's frames into the nodelet manager (launch/pdt.launch,
+shipped config, the manager pinned to one core) at 15 and 30 Hz, restamped with the wall
+clock, and prints, per rate, the median / p90 / max ms from publishing the depth image to
+receiving /pdt/detections and /pdt/tracks (--peer: /pdt/depth_metric alone, the transport
+into the manager plus the first stage), the frames dropped on the way, and the manager's CPU share.
+
+    python scripts/bench_live_latency.py [--bag out/demo/demo_eval.bag] [--frames 300]
+        [--rates 15 30] [--core 1] [--peer] [--json out/bench/live_latency.json]
+
+Needs the built workspace (scripts/setup.sh). Starts its own master on --port.
+"""
+
+import argparse
+import json
+import os
+import signal
+import subprocess
+import sys
+import threading
+import time
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def parse_args():
+    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    p.add_argument("--bag", default=str(ROOT / "out/demo/demo_eval.bag"))
+    p.add_argument("--frames", type=int, default=300, help="frames per rate (default 300)")
+    p.add_argument("--rates", type=float, nargs="+", default=[15.0, 30.0])
+    p.add_argument("--core", type=int, default=1, help="CPU the manager is pinned to; -1: none")
+    p.add_argument("--port", type=int, default=11422)
+    p.add_argument("--peer", action="store_true",
+                   help="measure /pdt/depth_metric only (transport + first stage)")
+    p.add_argument("--json", default=str(ROOT / "out/bench/live_latency.json"))
+    return p.parse_args()
+
+
+def load_frames(bag_path, n):
+    """The first n (depth, rgb, camera_info, odom) sets of an ISR-layout bag, by depth stamp."""
+    import rosbag
+
+    topics = {"depth": "/mbot06/camera/depth_registered/image_raw",
+              "rgb": "/mbot06/camera/rgb/image_raw",
+              "info": "/mbot06/camera/depth_registered/camera_info",
+              "odom": "/mbot06/odom"}
+    by_stamp, odom = {}, []
+    with rosbag.Bag(bag_path) as bag:
+        for topic, msg, _ in bag.read_messages(topics=list(topics.values())):
+            if topic == topics["odom"]:
+                odom.append(msg)
+                continue
+            key = next(k for k, v in topics.items() if v == topic)
+            by_stamp.setdefault(msg.header.stamp.to_nsec(), {})[key] = msg
+    sets = [by_stamp[s] for s in sorted(by_stamp) if len(by_stamp[s]) == 3]
+    if not sets:
+        sys.exit(f"bench_live_latency: no complete depth/rgb/camera_info set in {bag_path}")
+    odom_stamps = np.array([o.header.stamp.to_sec() for o in odom]) if odom else None
+    out = []
+    for i in range(n):
+        s = sets[i % len(sets)]
+        t = s["depth"].header.stamp.to_sec()
+        o = odom[int(np.argmin(np.abs(odom_stamps - t)))] if odom else None
+        out.append((s["depth"], s["rgb"], s["info"], o))
+    return out, topics
+
+
+def cpu_seconds(pid):
+    with open(f"/proc/{pid}/stat") as f:
+        fields = f.read().rsplit(")", 1)[1].split()
+    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+
+
+def manager_pid(timeout=30.0):
+    deadline = time.time() + timeout
+    while time.time() < deadline:
+        out = subprocess.run(["pgrep", "-f", "nodelet manager __name:=pdt_manager"],
+                             capture_output=True, text=True).stdout.split()
+        if out:
+            return int(out[0])
+        time.sleep(0.2)
+    sys.exit("bench_live_latency: the nodelet manager did not start")
+
+
+def stats(ms):
+    if not ms:
+        return {"median": float("nan"), "p90": float("nan"), "max": float("nan"), "n": 0}
+    a = np.asarray(ms)
+    return {"median": float(np.median(a)), "p90": float(np.percentile(a, 90)),
+            "max": float(a.max()), "n": int(a.size)}
+
+
+def run_rate(rospy, pubs, frames, rate, received, lock, pid):
+    sent = {}
+    with lock:
+        for table in received.values():
+            table.clear()
+    period = 1.0 / rate
+    cpu0, wall0 = cpu_seconds(pid), time.time()
+    next_t = time.time()
+    for i, (depth, rgb, info, odom) in enumerate(frames):
+        now = rospy.Time.now()
+        for m in (depth, rgb, info):
+            m.header.stamp = now
+        if odom is not None:
+            odom.header.stamp = now
+            pubs["odom"].publish(odom)
+        pubs["info"].publish(info)
+        pubs["rgb"].publish(rgb)
+        sent[now.to_nsec()] = time.time()
+        pubs["depth"].publish(depth)
+        if (i + 1) % 50 == 0:
+            print(f"[live latency] {rate:.0f} Hz: {i + 1}/{len(frames)} frames", flush=True)
+        next_t += period
+        time.sleep(max(0.0, next_t - time.time()))
+    time.sleep(1.0)  # the last frames' outputs
+    cpu = (cpu_seconds(pid) - cpu0) / (time.time() - wall0)
+    row = {"rate_hz": rate, "frames": len(frames), "manager_cpu_share": cpu}
+    with lock:
+        for name, table in received.items():
+            ms = [1e3 * (table[s] - sent[s]) for s in sent if s in table]
+            row[name] = stats(ms)
+            row[name]["dropped"] = len(sent) - len(ms)
+    return row
+
+
+def main():
+    args = parse_args()
+    frames, topics = load_frames(args.bag, args.frames)
+    env = dict(os.environ, ROS_MASTER_URI=f"http://127.0.0.1:{args.port}",
+               ROS_IP=os.environ.get("ROS_IP", "127.0.0.1"))
+    os.environ.update(env)
+    prefix = f"taskset -c {args.core}" if args.core >= 0 else ""
+    launch = subprocess.Popen(["roslaunch", "-p", str(args.port), "pdt", "pdt.launch",
+                               f"manager_prefix:={prefix}"], env=env,
+                              stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                              start_new_session=True)
+    try:
+        import rospy
+        from nav_msgs.msg import Odometry
+        from pdt.msg import DetectedPersonArray, TrackedPersonArray
+        from sensor_msgs.msg import CameraInfo, Image
+
+        time.sleep(2.0)
+        rospy.init_node("bench_live_latency", disable_signals=True)
+        pid = manager_pid()
+        deadline = time.time() + 60
+        while "/pdt/tracks" not in dict(rospy.get_published_topics()):
+            if time.time() > deadline:
+                sys.exit("bench_live_latency: the graph never advertised /pdt/tracks")
+            time.sleep(0.2)
+        pubs = {"depth": rospy.Publisher(topics["depth"], Image, queue_size=5),
+                "rgb": rospy.Publisher(topics["rgb"], Image, queue_size=5),
+                "info": rospy.Publisher(topics["info"], CameraInfo, queue_size=5),
+                "odom": rospy.Publisher(topics["odom"], Odometry, queue_size=20)}
+        lock = threading.Lock()
+        received = {"detections": {}, "tracks": {}}
+        if args.peer:
+            received = {"depth_metric": {}}
+
+        def keep(name):
+            def cb(msg):
+                t = time.time()
+                with lock:
+                    received[name][msg.header.stamp.to_nsec()] = t
+            return cb
+
+        if args.peer:
+            # The peer: transport into the manager and the first stage alone. Subscribing it
+            # from this process makes the manager serialise a 1.2 MB image per frame, which
+            # slows every stage; so it is a separate run, not beside the others.
+            rospy.Subscriber("/pdt/depth_metric", Image, keep("depth_metric"), queue_size=10)
+        else:
+            rospy.Subscriber("/pdt/detections", DetectedPersonArray, keep("detections"),
+                             queue_size=10)
+            rospy.Subscriber("/pdt/tracks", TrackedPersonArray, keep("tracks"), queue_size=10)
+        time.sleep(2.0)  # subscriptions settle
+        rows = [run_rate(rospy, pubs, frames, r, received, lock, pid) for r in args.rates]
+    finally:
+        os.killpg(launch.pid, signal.SIGINT)
+        launch.wait(timeout=30)
+
+    core = f"core {args.core}" if args.core >= 0 else "unpinned"
+    print(f"\nLive graph latency, {Path(args.bag).name}, {args.frames} frames per rate, "
+          f"manager on {core}; ms from publishing the depth image to receiving each output")
+    print("| rate | output | median ms | p90 ms | max ms | dropped | manager CPU |")
+    print("|---|---|---|---|---|---|---|")
+    for row in rows:
+        for name in [k for k in ("depth_metric", "detections", "tracks") if k in row]:
+            s = row[name]
+            print(f"| {row['rate_hz']:.0f} Hz | /pdt/{name} | {s['median']:.2f} | {s['p90']:.2f} "
+                  f"| {s['max']:.2f} | {s['dropped']} | {100 * row['manager_cpu_share']:.0f} % |")
+    Path(args.json).parent.mkdir(parents=True, exist_ok=True)
+    Path(args.json).write_text(json.dumps({"bag": args.bag, "core": args.core, "rows": rows},
+                                          indent=1))
+    print(f"written: {args.json}")
+
+
+if __name__ == "__main__":
+    main()
