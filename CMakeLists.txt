@@ -16,7 +16,7 @@ set(PDT_CATKIN_DEPS
   roscpp roslib nodelet pluginlib cv_bridge image_transport message_filters sensor_msgs nav_msgs
   geometry_msgs std_msgs visualization_msgs tf2 tf2_eigen tf2_ros tf2_geometry_msgs rosbag diagnostic_msgs diagnostic_updater)
 find_package(catkin REQUIRED COMPONENTS ${PDT_CATKIN_DEPS} message_generation)
-find_package(OpenCV REQUIRED COMPONENTS core imgproc objdetect)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs objdetect)
 find_package(Eigen3 REQUIRED)
 find_package(yaml-cpp REQUIRED)
 include_directories(SYSTEM ${OpenCV_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIR})

@@ -1,4 +1,7 @@
 <library path="lib/libpdt_nodelets">
+  <class name="pdt/Decompress" type="pdt::DecompressNodelet" base_class_type="nodelet::Nodelet">
+    <description>sensor_msgs/CompressedImage (compressed jpeg/png or compressedDepth) to sensor_msgs/Image, for systems without image_transport's compressed plugins (Debian 12).</description>
+  </class>
   <class name="pdt/DepthMetric" type="pdt::DepthMetricNodelet" base_class_type="nodelet::Nodelet">
     <description>Depth entry point: 16UC1/mono16 (mm) or 32FC1 (m) in, 32FC1 metres out, invalid pixels NaN.</description>
   </class>

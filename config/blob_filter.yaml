@@ -29,3 +29,7 @@ min_aspect: 0.6
 split_bin: 0.04
 split_min_separation: 0.3
 split_min_prominence: 0.12
+# Graph only: subscribe the inputs even while nobody listens to this stage's outputs
+# (default false: a stage nobody listens to costs nothing; the tracker always listens, so in
+# the shipped graph every stage runs for every frame).
+always_on: false

@@ -73,6 +73,12 @@ head_shoulders:
 # unsynchronised, so stamps are up to half a frame apart, 17 ms at 30 Hz, 33 ms at 15 Hz).
 # A depth frame without such a colour image is dropped and counted on /diagnostics.
 rgb_max_offset: 0.05
+# Graph only: image_transport of the colour subscription (default raw; see depth_metric.yaml).
+image_transport: raw
+# Graph only: subscribe the inputs even while nobody listens to this stage's outputs
+# (default false: a stage nobody listens to costs nothing; the tracker always listens, so in
+# the shipped graph every stage runs for every frame).
+always_on: false
 # OpenCV threads for the whole manager process, cv::setNumThreads (default -1: leave
 # OpenCV's setting alone). It is process-wide, so it changes every nodelet in the manager,
 # a camera driver's included; 1 removes the thread pool's multi-ms spikes on small per-blob

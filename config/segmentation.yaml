@@ -85,3 +85,7 @@ floor:
     # Without a floor in view the last estimate is kept this long, then the prior, seconds
     # (default 10).
     hold_time: 10.0
+# Graph only: subscribe the inputs even while nobody listens to this stage's outputs
+# (default false: a stage nobody listens to costs nothing; the tracker always listens, so in
+# the shipped graph every stage runs for every frame).
+always_on: false

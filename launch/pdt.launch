@@ -16,15 +16,34 @@
   <!-- paper | robust (config/segmentation.yaml documents both) -->
   <arg name="segmentation_mode" default="robust"/>
   <arg name="tracker" default="true"/>
+  <!-- The driver streams compressed images only: decode rgb_topic/compressed and
+       depth_topic/compressedDepth with pdt/Decompress (Debian 12 has no image_transport
+       compressed plugins; on Noetic setting ~image_transport works too). -->
+  <arg name="compressed" default="false"/>
+  <arg name="rgb_input" value="$(eval '/pdt/rgb_decoded' if arg('compressed') else arg('rgb_topic'))"/>
+  <arg name="depth_input" value="$(eval '/pdt/depth_decoded' if arg('compressed') else arg('depth_topic'))"/>
 
   <node if="$(arg start_manager)" pkg="nodelet" type="nodelet" name="$(arg manager)"
         args="manager" output="screen" launch-prefix="$(arg manager_prefix)"/>
 
   <group ns="pdt">
+    <group if="$(arg compressed)">
+      <node pkg="nodelet" type="nodelet" name="decompress_rgb"
+            args="load pdt/Decompress /$(arg manager)" output="screen">
+        <remap from="in" to="$(arg rgb_topic)/compressed"/>
+        <remap from="out" to="/pdt/rgb_decoded"/>
+      </node>
+      <node pkg="nodelet" type="nodelet" name="decompress_depth"
+            args="load pdt/Decompress /$(arg manager)" output="screen">
+        <remap from="in" to="$(arg depth_topic)/compressedDepth"/>
+        <remap from="out" to="/pdt/depth_decoded"/>
+      </node>
+    </group>
+
     <node pkg="nodelet" type="nodelet" name="depth_metric"
           args="load pdt/DepthMetric /$(arg manager)" output="screen">
       <rosparam command="load" file="$(find pdt)/config/depth_metric.yaml"/>
-      <remap from="depth" to="$(arg depth_topic)"/>
+      <remap from="depth" to="$(arg depth_input)"/>
     </node>
 
     <node pkg="nodelet" type="nodelet" name="segmentation"
@@ -51,7 +70,7 @@
       <rosparam command="load" file="$(find pdt)/config/camera.yaml"/>
       <rosparam command="load" file="$(find pdt)/config/depth_metric.yaml"/>
       <rosparam command="load" file="$(find pdt)/config/person_detector.yaml"/>
-      <remap from="rgb" to="$(arg rgb_topic)"/>
+      <remap from="rgb" to="$(arg rgb_input)"/>
       <remap from="depth" to="depth_metric"/>
       <remap from="camera_info" to="$(arg camera_info_topic)"/>
     </node>

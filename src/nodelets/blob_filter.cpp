@@ -18,6 +18,7 @@
 #include <memory>
 
 #include "pdt/ros/camera_context.h"
+#include "pdt/ros/lazy_subscription.h"
 #include "pdt/ros/param_loading.h"
 #include "pdt/core/blob_filter.h"
 #include "pdt/core/depth_image.h"
@@ -46,14 +47,28 @@ class BlobFilterNodelet : public nodelet::Nodelet {
                  d.add("blobs_in_last_frame", blobs_in_.load());
                  d.add("accepted_in_last_frame", accepted_.load());
                });
-    accepted_pub_ = nh.advertise<DepthBlobArray>("blobs_accepted", 5);
-    rejected_pub_ = nh.advertise<DepthBlobArray>("blobs_rejected", 5);
-    depth_sub_.subscribe(nh, "depth", 5);
-    labels_sub_.subscribe(nh, "labels", 5);
-    blobs_sub_.subscribe(nh, "blobs", 5);
     sync_ = std::make_unique<message_filters::Synchronizer<Policy>>(Policy(10), depth_sub_,
                                                                     labels_sub_, blobs_sub_);
     sync_->registerCallback(&BlobFilterNodelet::onFrame, this);
+    bool always_on = false;
+    pnh.param("always_on", always_on, always_on);
+    lazy_.init(
+        always_on,
+        [this, &nh] {
+          depth_sub_.subscribe(nh, "depth", 5);
+          labels_sub_.subscribe(nh, "labels", 5);
+          blobs_sub_.subscribe(nh, "blobs", 5);
+        },
+        [this] {
+          depth_sub_.unsubscribe();
+          labels_sub_.unsubscribe();
+          blobs_sub_.unsubscribe();
+        });
+    accepted_pub_ = nh.advertise<DepthBlobArray>("blobs_accepted", 5, lazy_.statusCallback(),
+                                                 lazy_.statusCallback());
+    rejected_pub_ = nh.advertise<DepthBlobArray>("blobs_rejected", 5, lazy_.statusCallback(),
+                                                 lazy_.statusCallback());
+    lazy_.watch({&accepted_pub_, &rejected_pub_});
   }
 
   void onFrame(const sensor_msgs::ImageConstPtr& depth, const sensor_msgs::ImageConstPtr& labels,
@@ -109,6 +124,7 @@ class BlobFilterNodelet : public nodelet::Nodelet {
   message_filters::Subscriber<sensor_msgs::Image> labels_sub_;
   message_filters::Subscriber<DepthBlobArray> blobs_sub_;
   std::unique_ptr<message_filters::Synchronizer<Policy>> sync_;
+  LazySubscription lazy_;  // before the publishers whose callbacks use it
   ros::Publisher accepted_pub_;
   ros::Publisher rejected_pub_;
 };

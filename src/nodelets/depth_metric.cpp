@@ -11,8 +11,11 @@
 #include <atomic>
 #include <cstdint>
 #include <exception>
+#include <memory>
 
 #include "pdt/core/depth_image.h"
+#include "pdt/ros/image_input.h"
+#include "pdt/ros/lazy_subscription.h"
 #include "pdt/ros/param_loading.h"
 #include "pdt/ros/ros_conversions.h"
 #include "pdt/ros/stage_diagnostics.h"
@@ -41,9 +44,18 @@ class DepthMetricNodelet : public nodelet::Nodelet {
                  d.add("max_depth_m", range_.max_depth);
                  d.add("frames_without_valid_depth", empty_frames_.load());
                });
-    pub_ = nh.advertise<sensor_msgs::Image>("depth_metric", 5);
-    // Always subscribed: downstream trackers must not see gaps caused by lazy subscription.
-    sub_ = nh.subscribe("depth", 5, &DepthMetricNodelet::onDepth, this);
+    bool always_on = false;
+    pnh.param("always_on", always_on, always_on);
+    it_ = std::make_unique<image_transport::ImageTransport>(nh);
+    lazy_.init(
+        always_on,
+        [this, &pnh] {
+          sub_ = subscribeImage(*it_, "depth", pnh, &DepthMetricNodelet::onDepth, this);
+        },
+        [this] { sub_.shutdown(); });
+    pub_ = nh.advertise<sensor_msgs::Image>("depth_metric", 5, lazy_.statusCallback(),
+                                            lazy_.statusCallback());
+    lazy_.watch({&pub_});
   }
 
   void onDepth(const sensor_msgs::ImageConstPtr& msg) {
@@ -82,7 +94,9 @@ class DepthMetricNodelet : public nodelet::Nodelet {
   DepthRange range_;
   StageDiagnostics diag_;
   std::atomic<uint64_t> empty_frames_{0};
-  ros::Subscriber sub_;
+  std::unique_ptr<image_transport::ImageTransport> it_;
+  image_transport::Subscriber sub_;
+  LazySubscription lazy_;
   ros::Publisher pub_;
 };
 

@@ -25,6 +25,8 @@
 #include "pdt/ros/param_loading.h"
 #include "pdt/core/depth_image.h"
 #include "pdt/core/person_detector.h"
+#include "pdt/ros/image_input.h"
+#include "pdt/ros/lazy_subscription.h"
 #include "pdt/ros/ros_conversions.h"
 #include "pdt/ros/stage_diagnostics.h"
 #include "pdt/ros/stamp_pairing.h"
@@ -83,14 +85,29 @@ class DetectorNodelet : public nodelet::Nodelet {
                  d.add("rgb_max_offset_s", pairer_->maxOffset());
                });
     haar_enabled_ = params.use_haar;
-    pub_ = nh.advertise<DetectedPersonArray>("detections", 5);
-    rgb_sub_ = nh.subscribe("rgb", 5, &DetectorNodelet::onColour, this);
-    depth_sub_.subscribe(nh, "depth", 5);
-    accepted_sub_.subscribe(nh, "blobs_accepted", 5);
-    rejected_sub_.subscribe(nh, "blobs_rejected", 5);
     sync_ = std::make_unique<message_filters::Synchronizer<Policy>>(
         Policy(10), depth_sub_, accepted_sub_, rejected_sub_);
     sync_->registerCallback(&DetectorNodelet::onDepthFrame, this);
+    it_ = std::make_unique<image_transport::ImageTransport>(nh);
+    bool always_on = false;
+    pnh.param("always_on", always_on, always_on);
+    lazy_.init(
+        always_on,
+        [this, &nh, &pnh] {
+          rgb_sub_ = subscribeImage(*it_, "rgb", pnh, &DetectorNodelet::onColour, this);
+          depth_sub_.subscribe(nh, "depth", 5);
+          accepted_sub_.subscribe(nh, "blobs_accepted", 5);
+          rejected_sub_.subscribe(nh, "blobs_rejected", 5);
+        },
+        [this] {
+          rgb_sub_.shutdown();
+          depth_sub_.unsubscribe();
+          accepted_sub_.unsubscribe();
+          rejected_sub_.unsubscribe();
+        });
+    pub_ = nh.advertise<DetectedPersonArray>("detections", 5, lazy_.statusCallback(),
+                                             lazy_.statusCallback());
+    lazy_.watch({&pub_});
   }
 
   // Both callbacks run on this nodelet's single-threaded queue: the pairer needs no lock.
@@ -182,7 +199,9 @@ class DetectorNodelet : public nodelet::Nodelet {
   std::unique_ptr<PersonDetector> detector_;
   uint64_t frame_ = 0;
   cv::Mat metric_;
-  ros::Subscriber rgb_sub_;
+  std::unique_ptr<image_transport::ImageTransport> it_;
+  image_transport::Subscriber rgb_sub_;
+  LazySubscription lazy_;
   std::unique_ptr<Pairer> pairer_;
   StageDiagnostics diag_;
   std::atomic<size_t> persons_{0};

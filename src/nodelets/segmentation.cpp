@@ -16,6 +16,7 @@
 #include <string>
 
 #include "pdt/ros/camera_context.h"
+#include "pdt/ros/lazy_subscription.h"
 #include "pdt/ros/param_loading.h"
 #include "pdt/ros/stage_diagnostics.h"
 #include "pdt/core/blob.h"
@@ -40,9 +41,17 @@ class SegmentationNodelet : public nodelet::Nodelet {
     tracker_ = FloorTracker(params_.floor_tracking);
     diag_.init(nh, pnh, getName(), "segmentation",
                [this](diagnostic_updater::DiagnosticStatusWrapper& d) { addFloor(d); });
-    blobs_pub_ = nh.advertise<DepthBlobArray>("blobs", 5);
-    labels_pub_ = nh.advertise<sensor_msgs::Image>("labels", 5);
-    depth_sub_ = nh.subscribe("depth", 5, &SegmentationNodelet::onDepth, this);
+    bool always_on = false;
+    pnh.param("always_on", always_on, always_on);
+    lazy_.init(
+        always_on,
+        [this, &nh] { depth_sub_ = nh.subscribe("depth", 5, &SegmentationNodelet::onDepth, this); },
+        [this] { depth_sub_.shutdown(); });
+    blobs_pub_ = nh.advertise<DepthBlobArray>("blobs", 5, lazy_.statusCallback(),
+                                              lazy_.statusCallback());
+    labels_pub_ = nh.advertise<sensor_msgs::Image>("labels", 5, lazy_.statusCallback(),
+                                                   lazy_.statusCallback());
+    lazy_.watch({&blobs_pub_, &labels_pub_});
   }
 
   void onDepth(const sensor_msgs::ImageConstPtr& msg) {
@@ -141,6 +150,7 @@ class SegmentationNodelet : public nodelet::Nodelet {
   cv::Mat metric_;          // reused per frame
   SegmentationResult seg_;  // reused per frame
   ros::Subscriber depth_sub_;
+  LazySubscription lazy_;  // before the publishers whose callbacks use it
   ros::Publisher blobs_pub_;
   ros::Publisher labels_pub_;
 };
