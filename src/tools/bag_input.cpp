@@ -17,6 +17,7 @@
 #include <utility>
 
 #include "pdt/core/depth_image.h"
+#include "pdt/ros/decompress.h"
 #include "pdt/ros/ros_conversions.h"
 #include "pdt/ros/tracker_msgs.h"
 
@@ -70,6 +71,7 @@ namespace pdt {
 namespace {
 
 constexpr char kImage[] = "sensor_msgs/Image";
+constexpr char kCompressedImage[] = "sensor_msgs/CompressedImage";
 constexpr char kCameraInfo[] = "sensor_msgs/CameraInfo";
 constexpr char kOdometry[] = "nav_msgs/Odometry";
 constexpr double kEps = 1e-9;  // s, stamps compared at the tolerance's edge
@@ -425,7 +427,22 @@ void BagInput::selectAndPair(const BagInputOptions& options) {
     rosbag::View view(bag_, rosbag::TopicQuery(name));
     t.messages = view.size();
     for (const rosbag::MessageInstance& m : view) {
-      if (type == kImage) {
+      if (type == kCompressedImage) {
+        t.type = kImage;
+        t.compressed = true;
+        compressed_topics_.insert(name);
+        if (auto c = m.instantiate<sensor_msgs::CompressedImage>()) {
+          t.frame_id = c->header.frame_id;
+          try {
+            const sensor_msgs::ImagePtr img = decompress(*c);
+            t.encoding = img->encoding;
+            t.width = img->width;
+            t.height = img->height;
+          } catch (const std::exception& e) {
+            t.encoding = "(does not decode: " + std::string(e.what()) + ")";
+          }
+        }
+      } else if (type == kImage) {
         if (auto h = m.instantiate<bag_peek::ImageHead>()) {
           t.encoding = h->encoding;
           t.frame_id = h->header.frame_id;
@@ -475,9 +492,13 @@ void BagInput::selectAndPair(const BagInputOptions& options) {
       if (!first_info_) first_info_ = m.instantiate<sensor_msgs::CameraInfo>();
       continue;
     }
-    const auto h = m.instantiate<bag_peek::ImageHead>();
-    (m.getTopic() == topics_.depth ? depth_stamps_ : rgb_stamps_)
-        .push_back(h ? h->header.stamp.toSec() : std::numeric_limits<double>::quiet_NaN());
+    double stamp = std::numeric_limits<double>::quiet_NaN();
+    if (compressed_topics_.count(m.getTopic())) {
+      if (const auto c = m.instantiate<sensor_msgs::CompressedImage>()) stamp = c->header.stamp.toSec();
+    } else if (const auto h = m.instantiate<bag_peek::ImageHead>()) {
+      stamp = h->header.stamp.toSec();
+    }
+    (m.getTopic() == topics_.depth ? depth_stamps_ : rgb_stamps_).push_back(stamp);
   }
   counts_.depth = depth_stamps_.size();
   counts_.rgb = rgb_stamps_.size();
@@ -618,9 +639,20 @@ void BagInput::forEachFrame(
     const std::size_t k = is_depth ? di++ : ri++;
     const std::vector<std::size_t>& index = is_depth ? depth_pair : rgb_pair;
     if (k >= index.size() || index[k] == kNone || index[k] < next) continue;
-    if (auto img = m.instantiate<sensor_msgs::Image>()) {
-      (is_depth ? depth_got : rgb_got)[index[k]] = img;
+    sensor_msgs::ImageConstPtr img;
+    if (compressed_topics_.count(m.getTopic())) {
+      // A frame that does not decode is counted, and its partner waits out as late.
+      if (const auto c = m.instantiate<sensor_msgs::CompressedImage>()) {
+        try {
+          img = decompress(*c);
+        } catch (const std::exception&) {
+          ++counts_.skipped["compressed image does not decode"];
+        }
+      }
+    } else {
+      img = m.instantiate<sensor_msgs::Image>();
     }
+    if (img) (is_depth ? depth_got : rgb_got)[index[k]] = img;
     if (!emit(false)) return;
   }
   emit(true);

@@ -22,6 +22,7 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <set>
 #include <string>
 #include <utility>
 #include <vector>
@@ -82,7 +83,10 @@ struct BagTopicInfo {
   std::string name;
   std::string type;  // "sensor_msgs/Image", "sensor_msgs/CameraInfo", "nav_msgs/Odometry", ...
   std::size_t messages = 0;
-  std::string encoding;  // sensor_msgs/Image only
+  std::string encoding;  // sensor_msgs/Image only (compressed: of its first message, decoded)
+  // A sensor_msgs/CompressedImage topic (compressed or compressedDepth): listed with type
+  // sensor_msgs/Image, since pdt decodes each message to one (pdt/ros/decompress.h).
+  bool compressed = false;
   std::string frame_id;  // Image and CameraInfo
   uint32_t width = 0, height = 0;
 };
@@ -177,6 +181,7 @@ class BagInput {
   BagTopics topics_;
   TopicSelection selection_;
   std::vector<BagTopicInfo> bag_topics_;
+  std::set<std::string> compressed_topics_;
   double tolerance_;
   StampOffset offset_;
   bool offset_given_ = false;

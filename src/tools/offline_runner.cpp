@@ -150,6 +150,7 @@ void printBagTopics(const pdt::BagInput& input) {
   std::fprintf(stderr, "  the bag has:\n");
   for (const pdt::BagTopicInfo& t : input.bagTopics()) {
     std::fprintf(stderr, "    %-50s %s, %zu msgs", t.name.c_str(), t.type.c_str(), t.messages);
+    if (t.compressed) std::fprintf(stderr, " (sensor_msgs/CompressedImage, decoded)");
     if (!t.encoding.empty()) std::fprintf(stderr, ", %s", t.encoding.c_str());
     if (t.width > 0) std::fprintf(stderr, " %ux%u", t.width, t.height);
     if (!t.frame_id.empty()) std::fprintf(stderr, " in %s", t.frame_id.c_str());
