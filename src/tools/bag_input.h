@@ -84,11 +84,11 @@ struct BagTopicInfo {
   std::string type;  // "sensor_msgs/Image", "sensor_msgs/CameraInfo", "nav_msgs/Odometry", ...
   std::size_t messages = 0;
   std::string encoding;  // sensor_msgs/Image only (compressed: of its first message, decoded)
+  std::string frame_id;  // Image and CameraInfo
+  uint32_t width = 0, height = 0;
   // A sensor_msgs/CompressedImage topic (compressed or compressedDepth): listed with type
   // sensor_msgs/Image, since pdt decodes each message to one (pdt/ros/decompress.h).
   bool compressed = false;
-  std::string frame_id;  // Image and CameraInfo
-  uint32_t width = 0, height = 0;
 };
 
 struct TopicGiven {  // set on the command line: used as they are, never replaced

@@ -85,6 +85,21 @@ TEST(StampPairing, TooFarIsDroppedAndAMissingColourStreamOverflows) {
   EXPECT_EQ(h.drops[1].second, Pairer::Drop::kColourLate);
 }
 
+// The colour of the frame after the jump may come before that frame's blobs do.
+TEST(StampPairing, AfterAJumpTheNextColourIsKept) {
+  Harness h;
+  h.frame(60.0);
+  h.colour(60.0);
+  h.colour(55.0);    // the colour stream jumped first
+  h.colour(55.066);  // and ran on one frame
+  h.frame(55.0);
+  h.frame(55.066);
+  ASSERT_EQ(h.pairs.size(), 3u);
+  EXPECT_DOUBLE_EQ(h.pairs[1].second, 55.0);
+  EXPECT_DOUBLE_EQ(h.pairs[2].second, 55.066);
+  EXPECT_TRUE(h.drops.empty());
+}
+
 TEST(StampPairing, ALoopingBagStartsOver) {
   Harness h;
   for (int i = 0; i < 5; ++i) {
@@ -94,6 +109,15 @@ TEST(StampPairing, ALoopingBagStartsOver) {
   h.colour(50.01);  // the bag starts again
   h.frame(50.0);
   ASSERT_EQ(h.pairs.size(), 6u);
+  EXPECT_DOUBLE_EQ(h.pairs.back().second, 50.01);
+  h.frame(50.1);
+  h.colour(50.11);
+  h.frame(50.4);
+  h.colour(50.41);
+  h.frame(50.0);  // again, the depth first this time
+  h.colour(50.01);
+  ASSERT_EQ(h.pairs.size(), 9u);
+  EXPECT_DOUBLE_EQ(h.pairs.back().first, 50.0);
   EXPECT_DOUBLE_EQ(h.pairs.back().second, 50.01);
   EXPECT_TRUE(h.drops.empty());
 }

@@ -8,6 +8,7 @@
 
 #include <ros/time.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <deque>
@@ -36,6 +37,22 @@ class StampPairer {
   using OnDrop = std::function<void(const Frame&, Drop)>;
 
   void addFrame(Frame f, const OnPair& pair, const OnDrop& drop) {
+    // A stream that jumped back (a looping bag): the colour images from before the jump
+    // (stamped near the previous frame, not this one) go; any from after it stay.
+    const ros::Time t = frame_stamp_(f);
+    if (has_last_frame_ && t < last_frame_) {
+      const ros::Time before = last_frame_;
+      const double slack = max_offset_;
+      colours_.erase(std::remove_if(colours_.begin(), colours_.end(),
+                                    [&](const Colour& c) {
+                                      const ros::Time s = colour_stamp_(c);
+                                      return (s - t).toSec() > slack &&
+                                             (before - s).toSec() <= slack;
+                                    }),
+                     colours_.end());
+    }
+    last_frame_ = t;
+    has_last_frame_ = true;
     frames_.push_back(std::move(f));
     if (frames_.size() > depth_) {
       drop(frames_.front(), Drop::kColourLate);
@@ -85,6 +102,8 @@ class StampPairer {
   double max_offset_;
   std::size_t depth_;
   std::deque<Frame> frames_;
+  ros::Time last_frame_;
+  bool has_last_frame_ = false;
   std::deque<Colour> colours_;
 };
 
