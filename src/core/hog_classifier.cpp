@@ -103,6 +103,20 @@ HogClassifier::HogClassifier(const HogParams& params) : params_(params) {
   }
 }
 
+double HogClassifier::scoreOneWindow(const cv::Mat& window) const {
+  std::vector<float> descriptor;
+  hogs_.front().compute(window, descriptor);
+  double best = -std::numeric_limits<double>::infinity();
+  for (const cv::HOGDescriptor& hog : hogs_) {
+    const std::vector<float>& w = hog.svmDetector;
+    const size_t n = descriptor.size();
+    double s = w.size() > n ? w[n] : 0.0;  // the bias, as detect() reads it
+    for (size_t i = 0; i < n; ++i) s += static_cast<double>(w[i]) * descriptor[i];
+    best = std::max(best, s);
+  }
+  return best;
+}
+
 std::optional<HogHit> HogClassifier::classify(const cv::Mat& bgr, const PersonWindow& w) const {
   const cv::Size win = hogs_.front().winSize;
   const cv::Size stride = hogs_.front().blockStride;
@@ -116,6 +130,23 @@ std::optional<HogHit> HogClassifier::classify(const cv::Mat& bgr, const PersonWi
     const cv::Mat region = extractWindowRegion(bgr, w, scale, win, params_.top_margin,
                                                params_.body_height, search_px, &origin, &px);
     if (region.empty()) continue;
+    if (search_px == 0) {
+      // One window: its descriptor is computed once and scored by each model's SVM, instead
+      // of detect() recomputing gradients and histograms per model (kBoth).
+      const double score = scoreOneWindow(region);
+      if (!best || score > best->score) {
+        HogHit hit;
+        hit.score = score;
+        hit.rect = cv::Rect(cv::Point(static_cast<int>(origin.x),
+                                      static_cast<int>(origin.y + params_.top_margin * px)),
+                            cv::Size(static_cast<int>(win.width * px),
+                                     static_cast<int>(params_.body_height * px))) &
+                   cv::Rect(0, 0, bgr.cols, bgr.rows);
+        best = hit;
+      }
+      if (params_.stop_at_first_hit && best->score > params_.hit_threshold) break;
+      continue;
+    }
     for (const cv::HOGDescriptor& hog : hogs_) {
       // All windows scored (threshold below any margin) so the caller sees the best one.
       hog.detect(region, locations, weights, -std::numeric_limits<double>::max(), stride,

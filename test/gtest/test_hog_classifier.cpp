@@ -121,4 +121,46 @@ TEST_F(RealFrame, DefaultModelSilentOnUniformAndNoise) {
   }
 }
 
+// The one-window path (one descriptor, each model's SVM applied to it) scores what
+// cv::HOGDescriptor::detect scores, model by model, on the real frame's people and on
+// noise, for the shipped kBoth pairing.
+TEST_F(RealFrame, OneWindowScoreEqualsOpenCvDetect) {
+  pdt::HogParams p;
+  p.model = pdt::HogModel::kBoth;
+  p.model_path = repoFile("models/hog_svm_pdt.yml");
+  p.scales = {1.0f};
+  p.stop_at_first_hit = false;
+  const pdt::HogClassifier both(p);
+  cv::HOGDescriptor ours, inria;
+  pdt::loadHogModel(p.model_path, ours);
+  inria.setSVMDetector(cv::HOGDescriptor::getDefaultPeopleDetector());
+  cv::Mat noise(480, 640, CV_8UC3);
+  cv::RNG rng(3);
+  rng.fill(noise, cv::RNG::NORMAL, cv::Scalar::all(128), cv::Scalar::all(40));
+  const Eigen::Vector3f spots[] = {{-0.92f, 0.20f, 2.17f}, {0.47f, 0.20f, 2.64f},
+                                   {0.0f, 0.20f, 3.5f}};
+  int compared = 0;
+  for (const cv::Mat* img : {&frame_.bgr, &noise}) {
+    for (const auto& c : spots) {
+      const pdt::PersonWindow w = windowOnPclFloor(c, 1.75f);
+      const cv::Mat crop = pdt::extractWindowRegion(*img, w, 1.0f, {64, 128}, p.top_margin,
+                                                    p.body_height, 0);
+      ASSERT_FALSE(crop.empty());
+      double expected = -1e9;
+      for (const cv::HOGDescriptor* hog : {&ours, &inria}) {
+        std::vector<cv::Point> loc;
+        std::vector<double> weights;
+        hog->detect(crop, loc, weights, -1e9, cv::Size(8, 8), cv::Size(0, 0));
+        ASSERT_EQ(weights.size(), 1u);
+        expected = std::max(expected, weights[0]);
+      }
+      const auto hit = both.classify(*img, w);
+      ASSERT_TRUE(hit.has_value());
+      EXPECT_NEAR(hit->score, expected, 1e-4);
+      ++compared;
+    }
+  }
+  EXPECT_EQ(compared, 6);
+}
+
 }  // namespace

@@ -74,6 +74,9 @@ class HogClassifier {
   const HogParams& params() const { return params_; }
 
  private:
+  // The best SVM margin over the models for a crop of exactly one window.
+  double scoreOneWindow(const cv::Mat& window) const;
+
   HogParams params_;
   std::vector<cv::HOGDescriptor> hogs_;  // same window size; all scored on one crop
 };
