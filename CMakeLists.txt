@@ -76,6 +76,17 @@ foreach(bench_source ${PDT_BENCH_SOURCES})
   list(APPEND PDT_BENCH_TARGETS pdt_${bench_name})
 endforeach()
 
+# The peers benchmark (scripts/bench_peers.py): pdt beside PCL's people detector and
+# OpenCV's full-frame HOG and Haar on the same frames.
+find_package(PCL REQUIRED COMPONENTS common io people segmentation sample_consensus filters)
+add_executable(pdt_bench_peers src/bench_peers/bench_peers.cpp)
+target_include_directories(pdt_bench_peers SYSTEM PRIVATE ${catkin_INCLUDE_DIRS}
+  ${PCL_INCLUDE_DIRS})
+target_link_libraries(pdt_bench_peers pdt_ros pdt_core ${PCL_LIBRARIES} ${OpenCV_LIBS})
+target_compile_definitions(pdt_bench_peers PRIVATE PDT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(pdt_bench_peers ${PROJECT_NAME}_generate_messages_cpp)
+list(APPEND PDT_BENCH_TARGETS pdt_bench_peers)
+
 # Offline runner: the core pipeline over a bag, synchronously, no master.
 add_executable(pdt_offline src/tools/offline_runner.cpp src/tools/bag_input.cpp
   src/tools/pipeline.cpp src/tools/progress.cpp src/tools/run_output.cpp)
@@ -96,6 +107,7 @@ install(DIRECTORY config launch models DESTINATION ${CATKIN_PACKAGE_SHARE_DESTIN
 catkin_install_python(PROGRAMS
   scripts/bench_generate.py
   scripts/bench_live_latency.py
+  scripts/bench_peers.py
   scripts/bench_render.py
   scripts/pdt_contact_sheet
   scripts/pdt_evaluate
@@ -111,7 +123,6 @@ install(DIRECTORY scripts/pdt_eval scripts/pdt_hog scripts/pdt_real scripts/pdt_
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
   # PCL only to read the real Kinect PCD frames in tests (binary_compressed, LZF).
-  find_package(PCL REQUIRED COMPONENTS common io)
   # Tier 1: one gtest binary per test/gtest/test_*.cpp, on the core library, no master.
   file(GLOB PDT_GTESTS CONFIGURE_DEPENDS test/gtest/test_*.cpp)
   list(FILTER PDT_GTESTS EXCLUDE REGEX
