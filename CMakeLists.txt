@@ -108,6 +108,7 @@ catkin_install_python(PROGRAMS
   scripts/bench_generate.py
   scripts/bench_live_latency.py
   scripts/bench_peers.py
+  scripts/bench_scaling.py
   scripts/bench_render.py
   scripts/pdt_contact_sheet
   scripts/pdt_evaluate

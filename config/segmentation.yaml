@@ -12,6 +12,12 @@
 mode: robust
 # Stride of the working image (default 2: 640x480 -> 320x240). 1 is exact but ~4x slower.
 downsample: 2
+# When > 0, the stride is chosen per image so the working image is about this many columns
+# wide and `downsample` is ignored (default 0; 320 here: 640x480 -> stride 2 as above,
+# 1280x960 -> 4, 320x240 -> 1). A working pixel then covers the same angle at any camera
+# resolution, so the thresholds counted in working pixels keep their meaning and the cost
+# follows what is in view, not the pixel count.
+working_width: 320
 # Regions with fewer working-resolution pixels are dropped (default 25).
 min_region_pixels: 25
 paper:

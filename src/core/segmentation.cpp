@@ -146,10 +146,18 @@ int compactLabels(cv::Mat& labels, int max_label, int min_pixels) {
   return static_cast<int>(big.size());
 }
 
+int workingStride(const SegmentationParams& params, int width) {
+  if (params.working_width <= 0) return params.downsample;
+  const int s = static_cast<int>(std::lround(static_cast<double>(width) / params.working_width));
+  return std::clamp(s, 1, 16);
+}
+
 void segmentDepth(const cv::Mat& depth, const CameraIntrinsics& intrinsics,
-                  const SegmentationParams& params,
+                  const SegmentationParams& given,
                   const std::optional<Eigen::Isometry3f>& T_base_camera, FloorTracker& tracker,
                   double stamp, SegmentationResult& out) {
+  SegmentationParams params = given;
+  params.downsample = workingStride(given, depth.cols);
   validate(depth, params);
   out.downsample = params.downsample;
   out.full_size = depth.size();

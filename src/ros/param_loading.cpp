@@ -55,6 +55,7 @@ SegmentationParams loadSegmentationParams(const ParamReader& r) {
     throw std::invalid_argument("segmentation mode '" + mode + "' is not paper or robust");
   }
   r.get("downsample", p.downsample);
+  r.get("working_width", p.working_width);
   r.get("min_region_pixels", p.min_region_pixels);
   r.get("paper/static_threshold", p.paper.static_threshold);
   r.get("paper/tiles_x", p.paper.tiles_x);

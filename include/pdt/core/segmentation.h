@@ -42,12 +42,21 @@ struct RobustSegmentationParams {
 struct SegmentationParams {
   SegmentationMode mode = SegmentationMode::kRobust;
   int downsample = 2;          // stride of the working image (2: 640x480 -> 320x240)
+  // > 0: the stride is chosen per image so the working image is about this wide, columns
+  // (320: 640x480 -> stride 2, 1280x960 -> 4), and `downsample` is ignored. The working
+  // pixel then covers the same angle at any resolution, so the thresholds in working pixels
+  // (min_region_pixels, the edge model) mean the same and the cost does not grow with the
+  // pixel count. 0: `downsample` as given (default 0).
+  int working_width = 0;
   int min_region_pixels = 25;  // working-resolution pixels; smaller regions are dropped
   PaperSegmentationParams paper;
   RobustSegmentationParams robust;
   FloorParams floor;
   FloorTrackerParams floor_tracking;
 };
+
+// The stride segmentDepth uses for an image `width` columns wide (see working_width).
+int workingStride(const SegmentationParams& params, int width);
 
 struct SegmentationResult {
   cv::Mat labels;       // CV_32SC1 at working resolution: 0 = none, 1..num_regions
