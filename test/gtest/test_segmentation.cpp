@@ -190,3 +190,21 @@ TEST(SegmentationInput, BadInputsThrow) {
 }
 
 }  // namespace
+
+namespace {
+
+// working_width picks the stride per image so the working image is ~320 columns wide
+// whatever the camera's resolution; 0 keeps the fixed downsample.
+TEST(WorkingStride, FollowsTheImageWidth) {
+  pdt::SegmentationParams p;
+  p.downsample = 3;
+  EXPECT_EQ(pdt::workingStride(p, 640), 3);
+  p.working_width = 320;
+  EXPECT_EQ(pdt::workingStride(p, 320), 1);
+  EXPECT_EQ(pdt::workingStride(p, 640), 2);
+  EXPECT_EQ(pdt::workingStride(p, 1280), 4);
+  EXPECT_EQ(pdt::workingStride(p, 100), 1);     // never below 1
+  EXPECT_EQ(pdt::workingStride(p, 20000), 16);  // nor above segmentDepth's limit
+}
+
+}  // namespace
