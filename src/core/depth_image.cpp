@@ -13,26 +13,28 @@ std::optional<DepthEncoding> depthEncodingFromString(const std::string& encoding
 
 namespace {
 
+// Branch-free so the compiler vectorises it: this pass touches every pixel of every frame.
+// m > 0 is DepthTraits::valid (0 is "no reading"; NaN fails every comparison) and
+// m < inf keeps +inf out when max_depth is not finite.
 template <typename T>
 DepthStats convert(const cv::Mat& raw, const DepthRange& range, cv::Mat& out) {
   const float nan = std::numeric_limits<float>::quiet_NaN();
-  DepthStats stats;
+  const float inf = std::numeric_limits<float>::infinity();
+  const float lo = range.min_depth, hi = range.max_depth;
+  int valid = 0;
   for (int r = 0; r < raw.rows; ++r) {
     const T* in = raw.ptr<T>(r);
     float* dst = out.ptr<float>(r);
     for (int c = 0; c < raw.cols; ++c) {
-      const bool ok = DepthTraits<T>::valid(in[c]);
-      const float m = ok ? DepthTraits<T>::toMeters(in[c]) : nan;
-      // Written so that NaN fails the comparison and lands in the invalid branch.
-      if (m >= range.min_depth && m <= range.max_depth) {
-        dst[c] = m;
-        ++stats.valid_pixels;
-      } else {
-        dst[c] = nan;
-        ++stats.invalid_pixels;
-      }
+      const float m = DepthTraits<T>::toMeters(in[c]);
+      const bool ok = (m > 0.0f) & (m >= lo) & (m <= hi) & (m < inf);
+      dst[c] = ok ? m : nan;
+      valid += ok;
     }
   }
+  DepthStats stats;
+  stats.valid_pixels = valid;
+  stats.invalid_pixels = raw.rows * raw.cols - valid;
   return stats;
 }
 
