@@ -107,6 +107,7 @@ install(DIRECTORY config launch models DESTINATION ${CATKIN_PACKAGE_SHARE_DESTIN
 catkin_install_python(PROGRAMS
   scripts/bench_generate.py
   scripts/bench_live_latency.py
+  scripts/bench_memory.py
   scripts/bench_peers.py
   scripts/bench_scaling.py
   scripts/bench_render.py
