@@ -11,6 +11,14 @@ option(PDT_WERROR "Treat compiler warnings as errors (the test command turns thi
 if(PDT_WERROR)
   add_compile_options(-Werror)
 endif()
+# AddressSanitizer + UndefinedBehaviorSanitizer (scripts/sanitize.sh builds the gtests and
+# the runner with it in a separate build tree); any report aborts the process.
+option(PDT_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+if(PDT_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all
+    -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 set(PDT_CATKIN_DEPS
   roscpp roslib nodelet pluginlib cv_bridge image_transport message_filters sensor_msgs nav_msgs

@@ -30,6 +30,8 @@ run ctest bash -c "cd '$PDT_WS/build' && ctest --output-on-failure 2>&1 | tail -
   exit \${PIPESTATUS[0]}"
 run catkin_test_results catkin_test_results "$PDT_WS/build/test_results"
 run pytest python -m pytest -q test/pytest
+# The gtests and the runner again, built with AddressSanitizer + UBSan in .ws/build_san.
+run sanitizers bash scripts/sanitize.sh
 
 echo
 if [ ${#failed[@]} -eq 0 ]; then
