@@ -17,7 +17,8 @@ option(PDT_SANITIZE "Build with -fsanitize=address,undefined" OFF)
 if(PDT_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all
     -fno-omit-frame-pointer)
-  add_link_options(-fsanitize=address,undefined)
+  string(APPEND CMAKE_EXE_LINKER_FLAGS " -fsanitize=address,undefined")
+  string(APPEND CMAKE_SHARED_LINKER_FLAGS " -fsanitize=address,undefined")
 endif()
 
 set(PDT_CATKIN_DEPS

@@ -128,6 +128,58 @@ std::optional<PlaneFit> fitFloor(const cv::Mat& points, const FloorParams& param
   return fit;
 }
 
+namespace {
+
+// Within `roi`, the connected pieces of `inliers` (8-connected; none reach outside the roi)
+// that are larger than a group of people could be are set in `wall_mask`; returns the
+// pixels newly set. Only large connected pieces of the plane are wall: people at a common
+// depth can share a plane's inlier band, but only as scattered strips.
+int markWallPieces(const cv::Mat& points, const cv::Mat& inliers, const cv::Rect& roi,
+                   const FloorPlane& pl, const Eigen::Vector3f& up, float pixel_area,
+                   const WallParams& params, cv::Mat& wall_mask) {
+  cv::Mat cc;
+  const int n = cv::connectedComponents(inliers(roi), cc, 8, CV_32S);
+  const Eigen::Vector3f along = pl.normal.cross(up).normalized();
+  std::vector<float> area(n, 0.0f), lo_h(n, 1e9f), hi_h(n, -1e9f), lo_v(n, 1e9f),
+      hi_v(n, -1e9f);
+  for (int r = roi.y; r < roi.br().y; ++r) {
+    const cv::Vec3f* row = points.ptr<cv::Vec3f>(r);
+    const int* l = cc.ptr<int>(r - roi.y);
+    for (int c = roi.x; c < roi.br().x; ++c) {
+      const int k = l[c - roi.x];
+      if (!k) continue;
+      const Eigen::Vector3f p(row[c][0], row[c][1], row[c][2]);
+      const float cos_inc = std::max(0.2f, std::abs(pl.normal.dot(p.normalized())));
+      area[k] += pixel_area * p.z() * p.z() / cos_inc;
+      const float h = along.dot(p), v = up.dot(p);
+      lo_h[k] = std::min(lo_h[k], h);
+      hi_h[k] = std::max(hi_h[k], h);
+      lo_v[k] = std::min(lo_v[k], v);
+      hi_v[k] = std::max(hi_v[k], v);
+    }
+  }
+  std::vector<uchar> is_wall(n, 0);
+  for (int k = 1; k < n; ++k) {
+    is_wall[k] = area[k] >= params.min_area || hi_h[k] - lo_h[k] >= params.min_width ||
+                 hi_v[k] - lo_v[k] >= params.min_height;
+  }
+  int total = 0;
+  for (int r = roi.y; r < roi.br().y; ++r) {
+    const int* l = cc.ptr<int>(r - roi.y);
+    uchar* o = wall_mask.ptr<uchar>(r);
+    for (int c = roi.x; c < roi.br().x; ++c) {
+      const int k = l[c - roi.x];
+      if (k && is_wall[k] && !o[c]) {
+        o[c] = 255;
+        ++total;
+      }
+    }
+  }
+  return total;
+}
+
+}  // namespace
+
 int findWalls(const cv::Mat& points, const cv::Mat& candidates, const Eigen::Vector3f& up,
               float pixel_area, const WallParams& params, cv::Mat& wall_mask) {
   wall_mask.create(points.size(), CV_8UC1);
@@ -139,7 +191,7 @@ int findWalls(const cv::Mat& points, const cv::Mat& candidates, const Eigen::Vec
   const PlaneAccept vertical = [&](const FloorPlane& pl) {
     return std::abs(pl.normal.dot(up)) < sin_max;
   };
-  cv::Mat inl(points.size(), CV_8UC1), cc;
+  cv::Mat inl(points.size(), CV_8UC1);
   int total = 0;
   for (int w = 0; w < params.max_walls && static_cast<int>(pts.size()) >= params.min_inliers;
        ++w) {
@@ -147,50 +199,26 @@ int findWalls(const cv::Mat& points, const cv::Mat& candidates, const Eigen::Vec
     if (!fit || fit->inliers < params.min_inliers) break;
     const FloorPlane& pl = fit->plane;
     inl.setTo(0);
+    // The inliers' bounding box: components, statistics and the mask only look inside it.
+    int r0 = points.rows, r1 = -1, c0 = points.cols, c1 = -1;
     for (int r = 0; r < points.rows; ++r) {
       const cv::Vec3f* row = points.ptr<cv::Vec3f>(r);
       const uchar* cand = candidates.ptr<uchar>(r);
       uchar* o = inl.ptr<uchar>(r);
       for (int c = 0; c < points.cols; ++c) {
         const Eigen::Vector3f p(row[c][0], row[c][1], row[c][2]);
-        if (cand[c] && p.z() > 0.0f && planeInlier(pl, p, params.ransac)) o[c] = 255;
-      }
-    }
-    // Only large connected pieces of the plane are wall: people at a common depth can share
-    // a plane's inlier band, but only as scattered strips.
-    const int n = cv::connectedComponents(inl, cc, 8, CV_32S);
-    const Eigen::Vector3f along = pl.normal.cross(up).normalized();
-    std::vector<float> area(n, 0.0f), lo_h(n, 1e9f), hi_h(n, -1e9f), lo_v(n, 1e9f),
-        hi_v(n, -1e9f);
-    for (int r = 0; r < points.rows; ++r) {
-      const cv::Vec3f* row = points.ptr<cv::Vec3f>(r);
-      const int* l = cc.ptr<int>(r);
-      for (int c = 0; c < points.cols; ++c) {
-        if (!l[c]) continue;
-        const Eigen::Vector3f p(row[c][0], row[c][1], row[c][2]);
-        const float cos_inc = std::max(0.2f, std::abs(pl.normal.dot(p.normalized())));
-        area[l[c]] += pixel_area * p.z() * p.z() / cos_inc;
-        const float h = along.dot(p), v = up.dot(p);
-        lo_h[l[c]] = std::min(lo_h[l[c]], h);
-        hi_h[l[c]] = std::max(hi_h[l[c]], h);
-        lo_v[l[c]] = std::min(lo_v[l[c]], v);
-        hi_v[l[c]] = std::max(hi_v[l[c]], v);
-      }
-    }
-    std::vector<uchar> is_wall(n, 0);
-    for (int k = 1; k < n; ++k) {
-      is_wall[k] = area[k] >= params.min_area || hi_h[k] - lo_h[k] >= params.min_width ||
-                   hi_v[k] - lo_v[k] >= params.min_height;
-    }
-    for (int r = 0; r < points.rows; ++r) {
-      const int* l = cc.ptr<int>(r);
-      uchar* o = wall_mask.ptr<uchar>(r);
-      for (int c = 0; c < points.cols; ++c) {
-        if (l[c] && is_wall[l[c]] && !o[c]) {
+        if (cand[c] && p.z() > 0.0f && planeInlier(pl, p, params.ransac)) {
           o[c] = 255;
-          ++total;
+          r0 = std::min(r0, r);
+          r1 = std::max(r1, r);
+          c0 = std::min(c0, c);
+          c1 = std::max(c1, c);
         }
       }
+    }
+    if (r1 >= 0) {
+      const cv::Rect box(c0, r0, c1 - c0 + 1, r1 - r0 + 1);
+      total += markWallPieces(points, inl, box, pl, up, pixel_area, params, wall_mask);
     }
     // Drop this plane's samples either way, so the next round looks for another plane.
     pts.erase(std::remove_if(pts.begin(), pts.end(),
