@@ -58,7 +58,6 @@ def as_images(rgb, depth):
 
 def frames_of(bag_path, picks, name):
     """[(id, bgr, depth_mm, K, gt rows)] for the picked depth frame indices of one bag."""
-    topics = {}
     with rosbag.Bag(str(bag_path)) as bag:
         info = bag.get_type_and_topic_info().topics
         images = [t for t, v in info.items() if v.msg_type == "sensor_msgs/Image"]
@@ -90,7 +89,6 @@ def frames_of(bag_path, picks, name):
         rows = [(p.centroid_camera.x, p.centroid_camera.y, p.centroid_camera.z,
                  p.visible_fraction, p.in_view) for p in g.persons]
         out.append((f"{name}@{i}", bgr, mm, K or (525.0, 525.0, 319.5, 239.5), rows))
-    topics.clear()
     return out
 
 

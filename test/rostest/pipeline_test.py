@@ -49,6 +49,24 @@ def match(gt_xy, det_xy):
     return int(np.sum(cost[rows, cols] <= MATCH_M))
 
 
+def score_detections(dets, gt):
+    """(TP, FP, relevant) of detection messages against GT messages, both by stamp (ns):
+    a must-detect person (counted) matched within MATCH_M is a TP; a detection on nobody
+    in view (partly visible people count) is an FP."""
+    tp = fp = relevant = 0
+    for stamp, msg in dets.items():
+        if stamp not in gt:
+            continue
+        persons = gt[stamp].persons
+        must = [(p.position_robot.x, p.position_robot.y) for p in persons if counted(p)]
+        anyone = [(p.position_robot.x, p.position_robot.y) for p in persons if p.in_view]
+        det_xy = [(d.position.x, d.position.y) for d in msg.detections]
+        relevant += len(must)
+        tp += match(must, det_xy)
+        fp += len(det_xy) - match(anyone, det_xy)
+    return tp, fp, relevant
+
+
 class PipelineTest(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
@@ -91,19 +109,9 @@ class PipelineTest(unittest.TestCase):
                                 f"detector output for {len(self.dets)} of {frames} frames")
 
     def test_2_detections_on_ground_truth_people(self):
-        tp = fp = relevant = 0
-        for stamp, dets in self.dets.items():
-            if stamp not in self.gt:
-                continue
-            persons = self.gt[stamp].persons
-            must = [(p.position_robot.x, p.position_robot.y) for p in persons if counted(p)]
-            anyone = [(p.position_robot.x, p.position_robot.y) for p in persons if p.in_view]
-            det_xy = [(d.position.x, d.position.y) for d in dets.detections]
+        for dets in self.dets.values():
             self.assertEqual(dets.header.frame_id, "base_link")
-            relevant += len(must)
-            tp += match(must, det_xy)
-            # A detection is false if it is on nobody in view (partly visible people count).
-            fp += len(det_xy) - match(anyone, det_xy)
+        tp, fp, relevant = score_detections(self.dets, self.gt)
         precision = tp / max(tp + fp, 1)
         recall = tp / max(relevant, 1)
         rospy.loginfo("pipeline rostest: TP %d FP %d relevant %d precision %.3f recall %.3f",

@@ -23,7 +23,7 @@ import rospy
 import rostest
 from diagnostic_msgs.msg import DiagnosticArray
 from pdt.msg import DetectedPersonArray, TrackedPersonArray
-from pipeline_test import counted, match
+from pipeline_test import score_detections
 
 SCRIPTS = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "scripts")
 NO_INFO_FRAMES = 30
@@ -115,20 +115,6 @@ class RealDriverTest(unittest.TestCase):
             time.sleep(2.0)
         return sent
 
-    def quality(self, loop):
-        tp = fp = relevant = 0
-        for stamp, dets in self.dets[loop].items():
-            if stamp not in self.gt:
-                continue
-            persons = self.gt[stamp].persons
-            must = [(p.position_robot.x, p.position_robot.y) for p in persons if counted(p)]
-            anyone = [(p.position_robot.x, p.position_robot.y) for p in persons if p.in_view]
-            det_xy = [(d.position.x, d.position.y) for d in dets.detections]
-            relevant += len(must)
-            tp += match(must, det_xy)
-            fp += len(det_xy) - match(anyone, det_xy)
-        return tp, fp, relevant
-
     def test_1_every_frame_gives_detections_and_tracks_in_both_passes(self):
         for name, values in sorted(self.statuses.items()):
             skipped = {k: v for k, v in values.items() if k.startswith("skipped")}
@@ -145,7 +131,7 @@ class RealDriverTest(unittest.TestCase):
 
     def test_2_detections_on_the_people_in_both_passes(self):
         for loop in (0, 1):
-            tp, fp, relevant = self.quality(loop)
+            tp, fp, relevant = score_detections(self.dets[loop], self.gt)
             rospy.loginfo("real_driver pass %d: TP %d FP %d relevant %d", loop, tp, fp, relevant)
             self.assertGreater(relevant, 30, f"pass {loop}")
             self.assertGreaterEqual(tp / max(tp + fp, 1), 0.9, f"pass {loop}")
