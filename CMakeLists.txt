@@ -28,6 +28,9 @@ find_package(catkin REQUIRED COMPONENTS ${PDT_CATKIN_DEPS} message_generation)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs objdetect)
 find_package(Eigen3 REQUIRED)
 find_package(yaml-cpp REQUIRED)
+find_package(Python3 REQUIRED COMPONENTS Interpreter Development)
+find_package(pybind11 CONFIG REQUIRED)
+catkin_python_setup()
 include_directories(SYSTEM ${OpenCV_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIR})
 
 add_message_files(FILES
@@ -45,7 +48,7 @@ generate_messages(DEPENDENCIES std_msgs geometry_msgs)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES pdt_core pdt_ros pdt_nodelets
+  LIBRARIES pdt_core pdt_config pdt_ros pdt_nodelets
   CATKIN_DEPENDS ${PDT_CATKIN_DEPS} message_runtime
   DEPENDS OpenCV EIGEN3 YAML_CPP
 )
@@ -57,13 +60,20 @@ add_library(pdt_core ${PDT_CORE_SOURCES})
 target_include_directories(pdt_core PUBLIC include)
 target_link_libraries(pdt_core ${OpenCV_LIBS})
 
+# The stages' parameters from config/*.yaml (include/pdt/config): ROS-free, so the runner,
+# the tests and the Python module read the same keys as the nodelets without roscpp.
+file(GLOB PDT_CONFIG_SOURCES CONFIGURE_DEPENDS src/config/*.cpp)
+add_library(pdt_config ${PDT_CONFIG_SOURCES})
+target_include_directories(pdt_config PUBLIC include)
+target_link_libraries(pdt_config pdt_core ${YAML_CPP_LIBRARIES})
+
 # Thin ROS glue: one nodelet per file in src/nodelets, registered in nodelet_plugins.xml.
 # The ROS layer both the nodelets and the offline runner use (include/pdt/ros): message
 # conversions, parameter loading, camera context, tracking session, markers.
 file(GLOB PDT_ROS_SOURCES CONFIGURE_DEPENDS src/ros/*.cpp)
 add_library(pdt_ros ${PDT_ROS_SOURCES})
 target_include_directories(pdt_ros SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
-target_link_libraries(pdt_ros pdt_core ${catkin_LIBRARIES} ${YAML_CPP_LIBRARIES})
+target_link_libraries(pdt_ros pdt_config pdt_core ${catkin_LIBRARIES})
 add_dependencies(pdt_ros ${PROJECT_NAME}_generate_messages_cpp ${catkin_EXPORTED_TARGETS})
 
 # The nodelet plugins only (nodelet_plugins.xml); nothing else links them.
@@ -104,7 +114,21 @@ target_link_libraries(pdt_offline pdt_ros pdt_core ${catkin_LIBRARIES})
 add_dependencies(pdt_offline ${PROJECT_NAME}_generate_messages_cpp)
 target_compile_definitions(pdt_offline PRIVATE PDT_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
 
-install(TARGETS pdt_core pdt_ros pdt_nodelets pdt_offline ${PDT_BENCH_TARGETS}
+# Python module `pdt` (python/pdt, issue 13): its compiled part pdt._core next to the
+# generated pdt.msg, on the core and the config loader only (no ROS at import or run time).
+# (add_library + pybind11_extension rather than pybind11_add_module, which catkin_lint
+# cannot see through.)
+add_library(pdt_python_core MODULE src/python/module.cpp src/python/arrays.cpp
+  src/python/detector.cpp src/python/tracker.cpp src/python/types.cpp)
+pybind11_extension(pdt_python_core)
+set_target_properties(pdt_python_core PROPERTIES OUTPUT_NAME _core CXX_VISIBILITY_PRESET hidden
+  LIBRARY_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_PYTHON_DESTINATION})
+target_link_libraries(pdt_python_core PRIVATE pybind11::module pdt_config pdt_core
+  ${OpenCV_LIBS})
+target_compile_definitions(pdt_python_core PRIVATE PDT_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
+install(TARGETS pdt_python_core LIBRARY DESTINATION ${CATKIN_PACKAGE_PYTHON_DESTINATION})
+
+install(TARGETS pdt_core pdt_config pdt_ros pdt_nodelets pdt_offline ${PDT_BENCH_TARGETS}
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})

@@ -89,6 +89,16 @@ build_workspace() {
     echo "[pdt setup] build failed; full log: $PDT_WS/build.log" >&2
     exit 1
   }
+  link_python_module
+}
+
+# `import pdt` from the venv without sourcing ROS (issue 13): the workspace's python
+# folder (pdt._core, pdt.msg) on the venv's path.
+link_python_module() {
+  local site
+  site=$("$PDT_VENV/bin/python" -c 'import sysconfig; print(sysconfig.get_path("purelib"))') \
+    || return 1
+  echo "$PDT_WS/devel/lib/python3/dist-packages" >"$site/pdt_workspace.pth"
 }
 
 # Puts the built workspace and the venv on this shell's paths.

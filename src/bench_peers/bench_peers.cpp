@@ -36,7 +36,7 @@
 #include <vector>
 
 #include "pdt/core/person_detector.h"
-#include "pdt/ros/param_loading.h"
+#include "pdt/config/pipeline_config.h"
 
 namespace {
 

@@ -16,7 +16,8 @@
 #include "pdt/core/depth_image.h"
 #include "pdt/ros/image_input.h"
 #include "pdt/ros/lazy_subscription.h"
-#include "pdt/ros/param_loading.h"
+#include "pdt/config/pipeline_config.h"
+#include "pdt/ros/param_reader.h"
 #include "pdt/ros/ros_conversions.h"
 #include "pdt/ros/stage_diagnostics.h"
 

@@ -22,7 +22,8 @@
 #include <memory>
 
 #include "pdt/ros/camera_context.h"
-#include "pdt/ros/param_loading.h"
+#include "pdt/config/pipeline_config.h"
+#include "pdt/ros/param_reader.h"
 #include "pdt/core/depth_image.h"
 #include "pdt/core/person_detector.h"
 #include "pdt/ros/image_input.h"

@@ -17,7 +17,8 @@
 
 #include "pdt/ros/camera_context.h"
 #include "pdt/ros/lazy_subscription.h"
-#include "pdt/ros/param_loading.h"
+#include "pdt/config/pipeline_config.h"
+#include "pdt/ros/param_reader.h"
 #include "pdt/ros/stage_diagnostics.h"
 #include "pdt/core/blob.h"
 #include "pdt/core/depth_image.h"

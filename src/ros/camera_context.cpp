@@ -5,6 +5,7 @@
 #include <cmath>
 #include <exception>
 
+#include "pdt/ros/param_reader.h"
 #include "pdt/ros/ros_conversions.h"
 
 namespace pdt {

@@ -1,5 +1,7 @@
 #include "pdt/ros/tracking_session.h"
 
+#include <boost/make_shared.hpp>
+
 #include <vector>
 
 #include "pdt/core/engaged_track.h"

@@ -10,7 +10,7 @@
 #include <string>
 
 #include "bag_input.h"
-#include "pdt/ros/param_loading.h"
+#include "pdt/config/pipeline_config.h"
 #include "pdt/core/baseline_detectors.h"
 #include "pdt/core/depth_image.h"
 #include "pdt/core/person_detector.h"

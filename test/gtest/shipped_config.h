@@ -9,7 +9,7 @@
 #include <cstdlib>
 #include <string>
 
-#include "pdt/ros/param_loading.h"
+#include "pdt/config/pipeline_config.h"
 
 namespace pdt_test {
 

@@ -17,7 +17,7 @@
 #include <optional>
 #include <string>
 
-#include "pdt/ros/param_loading.h"
+#include "pdt/config/pipeline_config.h"
 #include "pdt/core/camera.h"
 
 namespace pdt {

@@ -12,7 +12,7 @@
 
 #include "pdt/DetectedPersonArray.h"
 #include "pdt/MBOTpersonGTData.h"
-#include "pdt/ros/param_loading.h"
+#include "pdt/config/pipeline_config.h"
 #include "pdt/core/tracker.h"
 
 namespace pdt {

@@ -1,4 +1,4 @@
-#include "pdt/ros/param_loading.h"
+#include "pdt/config/pipeline_config.h"
 
 #include <cmath>
 #include <stdexcept>

@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <string>
 
-#include "pdt/ros/param_reader.h"
+#include "pdt/config/param_reader.h"
 #include "pdt/core/blob_filter.h"
 #include "pdt/core/camera.h"
 #include "pdt/core/depth_image.h"

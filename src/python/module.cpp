@@ -1,0 +1,17 @@
+// pdt._core: the detector and tracker for Python (python/pdt wraps it). ROS-free: it links
+// pdt_core and pdt_config only, so `import pdt` needs no ROS environment.
+#include <pybind11/pybind11.h>
+
+#include "bindings.h"
+
+#ifndef PDT_CONFIG_DIR
+#error "PDT_CONFIG_DIR must name the package's config folder"
+#endif
+
+PYBIND11_MODULE(_core, m) {
+  m.doc() = "pdt's C++ core (see the pdt package for the documented API)";
+  m.attr("SHIPPED_CONFIG_DIR") = PDT_CONFIG_DIR;
+  pdt::python::bindTypes(m);
+  pdt::python::bindDetector(m);
+  pdt::python::bindTracker(m);
+}
