@@ -142,6 +142,7 @@ catkin_install_python(PROGRAMS
   scripts/bench_live_latency.py
   scripts/bench_memory.py
   scripts/bench_peers.py
+  scripts/bench_python_binding.py
   scripts/bench_scaling.py
   scripts/bench_render.py
   scripts/pdt_contact_sheet

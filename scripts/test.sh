@@ -21,7 +21,7 @@ run() {
   if "$@"; then echo "=== $name: OK"; else echo "=== $name: FAILED"; failed+=("$name"); fi
 }
 
-run ruff ruff check scripts test
+run ruff ruff check scripts test python examples setup.py
 run catkin_lint catkin_lint --strict -W1 "$PDT_WS/src/pdt"
 # gtests (core, no master) and rostests (nodelet manager + bag): built, then run by ctest,
 # whose exit status reflects failures (catkin_make run_tests does not).

@@ -55,7 +55,7 @@ class PersonDetector:
         self._impl = _core._PersonDetector(_config_dir(config_dir), haar_async)
 
     @classmethod
-    def from_config(cls, config_dir=None, *, haar_async: bool = False) -> "PersonDetector":
+    def from_config(cls, config_dir=None, *, haar_async: bool = False) -> PersonDetector:
         """Reads camera, depth_metric, segmentation, blob_filter and person_detector.yaml from
         `config_dir` (None: the shipped config/). haar_async=False runs the Haar fallback in
         the calling thread, as pdt_offline does (deterministic)."""
@@ -85,7 +85,7 @@ class Tracker:
         self._impl = _core._Tracker(_config_dir(config_dir))
 
     @classmethod
-    def from_config(cls, config_dir=None) -> "Tracker":
+    def from_config(cls, config_dir=None) -> Tracker:
         """Reads tracker.yaml from `config_dir` (None: the shipped config/)."""
         return cls(config_dir)
 

@@ -30,11 +30,11 @@ std::string describe(const py::array& a) {
 // a[..., ::-1]) needs np.ascontiguousarray first.
 void checkRows(const std::string& what, const std::string& expected, const py::array& a,
                py::ssize_t pixel_bytes) {
+  if (a.shape(0) == 0 || a.shape(1) == 0) fail(what, expected + " of non-zero size", a);
   const py::ssize_t elem = a.itemsize();
   const bool packed = a.strides(1) == pixel_bytes && (a.ndim() == 2 || a.strides(2) == elem) &&
                       a.strides(0) >= a.shape(1) * pixel_bytes;
   if (!packed) fail(what, expected + " with packed rows (use np.ascontiguousarray)", a);
-  if (a.shape(0) == 0 || a.shape(1) == 0) fail(what, expected + " of non-zero size", a);
 }
 
 }  // namespace

@@ -20,13 +20,10 @@ struct Camera {
   int height = 480;
 };
 
-// pdt.Mounting: where the camera sits on the robot, as a prior for the floor tracker.
+// pdt.Mounting: where the camera sits on the robot (base_link <- optical), as a prior for
+// the floor tracker.
 struct Mounting {
-  double height = 1.10;    // m above the floor
-  double pitch_deg = 10;   // down towards the floor
-  double x = 0.0, y = 0.0; // m in base_link
-  double yaw_deg = 0.0;    // optical axis heading in base_link
-  Eigen::Isometry3f transform() const;  // base_link <- optical
+  Eigen::Isometry3f T = Eigen::Isometry3f::Identity();
 };
 
 const char* layerName(DetectorLayer layer);

@@ -150,7 +150,7 @@ class Detector {
     if (py::isinstance<py::str>(mounting) && mounting.cast<std::string>() == "config") {
       return configured_;
     }
-    if (py::isinstance<Mounting>(mounting)) return mounting.cast<Mounting>().transform();
+    if (py::isinstance<Mounting>(mounting)) return mounting.cast<Mounting>().T;
     throw py::value_error("mounting: expected a pdt.Mounting, None (no prior: the floor from "
                           "the depth image alone) or 'config' (camera.yaml's mounting)");
   }

@@ -1,7 +1,11 @@
 // pdt._core: the detector and tracker for Python (python/pdt wraps it). ROS-free: it links
 // pdt_core and pdt_config only, so `import pdt` needs no ROS environment.
+#include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 
+#include <cstdint>
+
+#include "arrays.h"
 #include "bindings.h"
 
 #ifndef PDT_CONFIG_DIR
@@ -14,4 +18,9 @@ PYBIND11_MODULE(_core, m) {
   pdt::python::bindTypes(m);
   pdt::python::bindDetector(m);
   pdt::python::bindTracker(m);
+  // Where the C++ side reads a BGR array from: the array's own buffer (tests check that no
+  // copy is made).
+  m.def("_bgr_view_address", [](const pybind11::array& bgr) {
+    return reinterpret_cast<std::uintptr_t>(pdt::python::bgrView(bgr).data);
+  });
 }

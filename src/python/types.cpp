@@ -7,13 +7,16 @@
 #include <stdexcept>
 
 #include "bindings.h"
+#include "pdt/core/floor_tracker.h"
 
 namespace py = pybind11;
 
 namespace pdt {
 namespace python {
 
-Eigen::Isometry3f Mounting::transform() const {
+namespace {
+
+Mounting mountingFrom(double height, double pitch_deg, double x, double y, double yaw_deg) {
   Eigen::Isometry3f T = mountingTransform(static_cast<float>(height),
                                           static_cast<float>(pitch_deg * M_PI / 180.0));
   const Eigen::AngleAxisf yaw(static_cast<float>(yaw_deg * M_PI / 180.0),
@@ -21,10 +24,20 @@ Eigen::Isometry3f Mounting::transform() const {
   T.linear() = yaw.toRotationMatrix() * T.linear();
   T.translation() = Eigen::Vector3f(static_cast<float>(x), static_cast<float>(y),
                                     static_cast<float>(height));
-  return T;
+  return Mounting{T};
 }
 
-namespace {
+Mounting mountingFromMatrix(const Eigen::Matrix4d& m) {
+  const Eigen::Matrix3d R = m.topLeftCorner<3, 3>();
+  const bool rigid = m.allFinite() && (R * R.transpose() - Eigen::Matrix3d::Identity())
+                                              .cwiseAbs().maxCoeff() < 1e-3 &&
+                     R.determinant() > 0.0 && m.row(3).isApprox(Eigen::RowVector4d(0, 0, 0, 1));
+  if (!rigid) throw py::value_error("matrix: expected a finite 4x4 rigid transform");
+  if (!(m(2, 3) > 0.0)) throw py::value_error("matrix: the camera must be above the floor");
+  Mounting out;
+  out.T.matrix() = m.cast<float>();
+  return out;
+}
 
 constexpr const char* kLayers[] = {"hog", "haar", "depth", "head_shoulders"};
 constexpr const char* kExtents[] = {"full_body", "upper_body", "seated"};
@@ -126,21 +139,27 @@ void bindTypes(py::module_& m) {
                  !std::isfinite(x) || !std::isfinite(y) || !std::isfinite(yaw_deg)) {
                throw py::value_error("pitch_deg must be in (-90, 90) and x, y, yaw_deg finite");
              }
-             return Mounting{height, pitch_deg, x, y, yaw_deg};
+             return mountingFrom(height, pitch_deg, x, y, yaw_deg);
            }),
            py::arg("height"), py::arg("pitch_deg"), py::arg("x") = 0.0, py::arg("y") = 0.0,
-           py::arg("yaw_deg") = 0.0)
-      .def_readonly("height", &Mounting::height, "m above the floor")
-      .def_readonly("pitch_deg", &Mounting::pitch_deg, "deg, positive = towards the floor")
-      .def_readonly("x", &Mounting::x)
-      .def_readonly("y", &Mounting::y)
-      .def_readonly("yaw_deg", &Mounting::yaw_deg)
-      .def("matrix", [](const Mounting& mt) { return Eigen::Matrix4f(mt.transform().matrix()); },
+           py::arg("yaw_deg") = 0.0,
+           "height m above the floor, pitched down by pitch_deg, at (x, y) in base_link, "
+           "heading yaw_deg")
+      .def_static("from_matrix", &mountingFromMatrix, py::arg("matrix"),
+                  "From a 4x4 base_link <- camera optical frame transform (e.g. tf's)")
+      .def_property_readonly("height", [](const Mounting& mt) { return mt.T.translation().z(); },
+                             "m above the floor")
+      .def_property_readonly("pitch_deg", [](const Mounting& mt) {
+        return floorPoseFromPlane(floorFromMounting(mt.T)).pitch * 180.0 / M_PI;
+      }, "deg, positive = towards the floor")
+      .def("matrix", [](const Mounting& mt) { return Eigen::Matrix4f(mt.T.matrix()); },
            "base_link <- camera optical frame, 4x4")
       .def("__repr__", [](const Mounting& mt) {
+        const FloorPose f = floorPoseFromPlane(floorFromMounting(mt.T));
         std::ostringstream s;
-        s << "Mounting(height=" << mt.height << ", pitch_deg=" << mt.pitch_deg << ", x="
-          << mt.x << ", y=" << mt.y << ", yaw_deg=" << mt.yaw_deg << ")";
+        s.precision(3);
+        s << "Mounting(height=" << f.height << ", pitch_deg=" << f.pitch * 180.0 / M_PI
+          << ", roll_deg=" << f.roll * 180.0 / M_PI << ")";
         return s.str();
       });
 
