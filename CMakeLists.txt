@@ -108,6 +108,7 @@ list(APPEND PDT_BENCH_TARGETS pdt_bench_peers)
 
 # Offline runner: the core pipeline over a bag, synchronously, no master.
 add_executable(pdt_offline src/tools/offline_runner.cpp src/tools/bag_input.cpp
+  src/tools/bag_file_check.cpp
   src/tools/pipeline.cpp src/tools/progress.cpp src/tools/run_output.cpp)
 target_include_directories(pdt_offline SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
 target_link_libraries(pdt_offline pdt_ros pdt_core ${catkin_LIBRARIES})
@@ -183,7 +184,7 @@ if(CATKIN_ENABLE_TESTING)
     get_filename_component(test_name ${test_source} NAME_WE)
     set(extra_sources)
     if(test_name MATCHES "^test_bag_input")
-      set(extra_sources src/tools/bag_input.cpp)
+      set(extra_sources src/tools/bag_input.cpp src/tools/bag_file_check.cpp)
     endif()
     catkin_add_gtest(pdt_${test_name} ${test_source} ${extra_sources})
     target_include_directories(pdt_${test_name} SYSTEM PRIVATE ${catkin_INCLUDE_DIRS}

@@ -16,6 +16,7 @@
 #include <tuple>
 #include <utility>
 
+#include "bag_file_check.h"
 #include "pdt/core/depth_image.h"
 #include "pdt/ros/decompress.h"
 #include "pdt/ros/ros_conversions.h"
@@ -301,6 +302,13 @@ TopicSelection selectTopics(const std::vector<BagTopicInfo>& ts, const BagTopics
     out = {"", "given topic " + why};
     return true;
   };
+  // "; /topic is T, not U" when the wanted topic is in the bag with another type (a bag
+  // whose image topics carry something else), so the user sees why it was not taken.
+  auto mistyped = [&](const std::string& want, const char* type) {
+    const BagTopicInfo* t = want.empty() ? nullptr : findTopic(ts, want);
+    return t && t->type != type ? "; " + want + " is " + t->type + ", not " + type
+                                : std::string();
+  };
   auto ofType = [&](const char* type) {
     std::vector<const BagTopicInfo*> v;
     for (const BagTopicInfo& t : ts) {
@@ -322,7 +330,8 @@ TopicSelection selectTopics(const std::vector<BagTopicInfo>& ts, const BagTopics
     s.depth = b ? SelectedTopic{b->name, withOthers("by type: " + std::string(kImage) + " " +
                                                         b->encoding + " " + sizeOf(*b), others)}
                 : SelectedTopic{"", "no " + std::string(kImage) +
-                                        " topic in 16UC1 / mono16 / 32FC1 in the bag"};
+                                        " topic in 16UC1 / mono16 / 32FC1 in the bag" +
+                                        mistyped(wanted.depth, kImage)};
   }
   const BagTopicInfo* depth = findTopic(ts, s.depth.name);
 
@@ -340,7 +349,8 @@ TopicSelection selectTopics(const std::vector<BagTopicInfo>& ts, const BagTopics
     s.rgb = b ? SelectedTopic{b->name, withOthers("by type: " + std::string(kImage) + " " +
                                                       b->encoding + " " + sizeOf(*b), others)}
               : SelectedTopic{"", "no colour " + std::string(kImage) +
-                                      " topic (rgb8, bgr8, mono8, bayer_*8) in the bag"};
+                                      " topic (rgb8, bgr8, mono8, bayer_*8) in the bag" +
+                                      mistyped(wanted.rgb, kImage)};
   }
 
   if (!configured("camera_info", wanted.camera_info, kCameraInfo, given.camera_info,
@@ -406,7 +416,9 @@ BagInput::BagInput(const std::string& path, const BagInputOptions& options)
   try {
     bag_.open(path, rosbag::bagmode::Read);
   } catch (const rosbag::BagException& e) {
-    throw std::runtime_error("cannot open bag " + path + ": " + e.what());
+    const std::string why = diagnoseUnopenableBag(path);
+    throw std::runtime_error("cannot open bag " + path + ": " + e.what() +
+                             (why.empty() ? "" : " (" + why + ")"));
   }
   try {
     selectAndPair(options);
@@ -486,25 +498,34 @@ void BagInput::selectAndPair(const BagInputOptions& options) {
   // Every image stamp, in the order forEachFrame's view returns the messages.
   std::vector<std::string> query{topics_.depth, topics_.rgb};
   if (!topics_.camera_info.empty()) query.push_back(topics_.camera_info);
-  for (const rosbag::MessageInstance& m : rosbag::View(bag_, rosbag::TopicQuery(query))) {
-    if (m.getTopic() == topics_.camera_info) {
-      ++counts_.camera_info;
-      if (!first_info_) first_info_ = m.instantiate<sensor_msgs::CameraInfo>();
-      continue;
+  ros::Time last_read;
+  try {
+    for (const rosbag::MessageInstance& m : rosbag::View(bag_, rosbag::TopicQuery(query))) {
+      last_read = m.getTime();
+      if (m.getTopic() == topics_.camera_info) {
+        ++counts_.camera_info;
+        if (!first_info_) first_info_ = m.instantiate<sensor_msgs::CameraInfo>();
+        continue;
+      }
+      double stamp = std::numeric_limits<double>::quiet_NaN();
+      if (compressed_topics_.count(m.getTopic())) {
+        if (const auto c = m.instantiate<sensor_msgs::CompressedImage>()) {
+          stamp = c->header.stamp.toSec();
+        }
+      } else if (const auto h = m.instantiate<bag_peek::ImageHead>()) {
+        stamp = h->header.stamp.toSec();
+      }
+      (m.getTopic() == topics_.depth ? depth_stamps_ : rgb_stamps_).push_back(stamp);
     }
-    double stamp = std::numeric_limits<double>::quiet_NaN();
-    if (compressed_topics_.count(m.getTopic())) {
-      if (const auto c = m.instantiate<sensor_msgs::CompressedImage>()) stamp = c->header.stamp.toSec();
-    } else if (const auto h = m.instantiate<bag_peek::ImageHead>()) {
-      stamp = h->header.stamp.toSec();
-    }
-    (m.getTopic() == topics_.depth ? depth_stamps_ : rgb_stamps_).push_back(stamp);
+  } catch (const ros::Exception& e) {  // a corrupt chunk: keep the images before it
+    noteReadError(e, last_read);
   }
   counts_.depth = depth_stamps_.size();
   counts_.rgb = rgb_stamps_.size();
   if (depth_stamps_.empty() || rgb_stamps_.empty()) {
     problem_ = depth_stamps_.empty() ? "no messages on the depth topic " + topics_.depth
                                      : "no messages on the rgb topic " + topics_.rgb;
+    if (!read_error_.empty()) problem_ += " before the bag's first corrupt chunk: " + read_error_;
     return;
   }
 
@@ -543,12 +564,19 @@ void BagInput::selectAndPair(const BagInputOptions& options) {
 void BagInput::loadOdometry(OdometryHistory& history) {
   if (topics_.odom.empty()) return;
   std::vector<std::pair<double, Pose2D>> poses;
-  for (const rosbag::MessageInstance& m : rosbag::View(bag_, rosbag::TopicQuery(topics_.odom))) {
-    const auto odom = m.instantiate<nav_msgs::Odometry>();
-    if (!odom) continue;
-    const auto& p = odom->pose.pose;
-    poses.emplace_back(odom->header.stamp.toSec(),
-                       Pose2D{p.position.x, p.position.y, tracker_msgs::yawOf(p.orientation)});
+  ros::Time last_read;
+  try {
+    for (const rosbag::MessageInstance& m :
+         rosbag::View(bag_, rosbag::TopicQuery(topics_.odom))) {
+      last_read = m.getTime();
+      const auto odom = m.instantiate<nav_msgs::Odometry>();
+      if (!odom) continue;
+      const auto& p = odom->pose.pose;
+      poses.emplace_back(odom->header.stamp.toSec(),
+                         Pose2D{p.position.x, p.position.y, tracker_msgs::yawOf(p.orientation)});
+    }
+  } catch (const ros::Exception& e) {  // the poses before a corrupt chunk still serve
+    noteReadError(e, last_read);
   }
   std::stable_sort(poses.begin(), poses.end(),
                    [](const auto& a, const auto& b) { return a.first < b.first; });
@@ -556,13 +584,19 @@ void BagInput::loadOdometry(OdometryHistory& history) {
 }
 
 void BagInput::loadStaticTransforms() {
-  for (const rosbag::MessageInstance& m :
-       rosbag::View(bag_, rosbag::TopicQuery(topics_.tf_static))) {
-    const auto tf = m.instantiate<tf2_msgs::TFMessage>();
-    if (!tf) continue;
-    for (const geometry_msgs::TransformStamped& t : tf->transforms) {
-      if (tf_.setTransform(t, "bag", true)) ++counts_.static_transforms;
+  ros::Time last_read;
+  try {
+    for (const rosbag::MessageInstance& m :
+         rosbag::View(bag_, rosbag::TopicQuery(topics_.tf_static))) {
+      last_read = m.getTime();
+      const auto tf = m.instantiate<tf2_msgs::TFMessage>();
+      if (!tf) continue;
+      for (const geometry_msgs::TransformStamped& t : tf->transforms) {
+        if (tf_.setTransform(t, "bag", true)) ++counts_.static_transforms;
+      }
     }
+  } catch (const ros::Exception& e) {
+    noteReadError(e, last_read);
   }
 }
 
@@ -630,32 +664,45 @@ void BagInput::forEachFrame(
   std::vector<std::string> query{topics_.depth, topics_.rgb};
   if (!topics_.camera_info.empty()) query.push_back(topics_.camera_info);
   std::size_t di = 0, ri = 0;
-  for (const rosbag::MessageInstance& m : rosbag::View(bag_, rosbag::TopicQuery(query))) {
-    if (m.getTopic() == topics_.camera_info) {
-      if (auto ci = m.instantiate<sensor_msgs::CameraInfo>()) info = ci;
-      continue;
-    }
-    const bool is_depth = m.getTopic() == topics_.depth;
-    const std::size_t k = is_depth ? di++ : ri++;
-    const std::vector<std::size_t>& index = is_depth ? depth_pair : rgb_pair;
-    if (k >= index.size() || index[k] == kNone || index[k] < next) continue;
-    sensor_msgs::ImageConstPtr img;
-    if (compressed_topics_.count(m.getTopic())) {
-      // A frame that does not decode is counted, and its partner waits out as late.
-      if (const auto c = m.instantiate<sensor_msgs::CompressedImage>()) {
-        try {
-          img = decompress(*c);
-        } catch (const std::exception&) {
-          ++counts_.skipped["compressed image does not decode"];
-        }
+  ros::Time last_read;
+  try {
+    for (const rosbag::MessageInstance& m : rosbag::View(bag_, rosbag::TopicQuery(query))) {
+      last_read = m.getTime();
+      if (m.getTopic() == topics_.camera_info) {
+        if (auto ci = m.instantiate<sensor_msgs::CameraInfo>()) info = ci;
+        continue;
       }
-    } else {
-      img = m.instantiate<sensor_msgs::Image>();
+      const bool is_depth = m.getTopic() == topics_.depth;
+      const std::size_t k = is_depth ? di++ : ri++;
+      const std::vector<std::size_t>& index = is_depth ? depth_pair : rgb_pair;
+      if (k >= index.size() || index[k] == kNone || index[k] < next) continue;
+      sensor_msgs::ImageConstPtr img;
+      if (compressed_topics_.count(m.getTopic())) {
+        // A frame that does not decode is counted, and its partner waits out as late.
+        if (const auto c = m.instantiate<sensor_msgs::CompressedImage>()) {
+          try {
+            img = decompress(*c);
+          } catch (const std::exception&) {
+            ++counts_.skipped["compressed image does not decode"];
+          }
+        }
+      } else {
+        img = m.instantiate<sensor_msgs::Image>();
+      }
+      if (img) (is_depth ? depth_got : rgb_got)[index[k]] = img;
+      if (!emit(false)) return;
     }
-    if (img) (is_depth ? depth_got : rgb_got)[index[k]] = img;
-    if (!emit(false)) return;
+  } catch (const ros::Exception& e) {  // a chunk the stamp scan read but that fails now
+    noteReadError(e, last_read);
   }
   emit(true);
+}
+
+void BagInput::noteReadError(const std::exception& e, const ros::Time& last_read) {
+  if (!read_error_.empty()) return;
+  char at[64];
+  std::snprintf(at, sizeof(at), "%.3f", last_read.toSec());
+  read_error_ = std::string(e.what()) + " (after bag time " + at + " s)";
 }
 
 }  // namespace pdt

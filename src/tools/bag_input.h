@@ -173,9 +173,14 @@ class BagInput {
   std::size_t pairs() const { return pairing_.pairs.size(); }
   // Empty when there are frames to process; else why not (no depth topic, no pairs, ...).
   const std::string& problem() const { return problem_; }
+  // Set when the bag became unreadable part-way (a corrupt chunk): rosbag's reason and the
+  // bag time of the last message read before it. Only the frames before it are paired and
+  // processed; the caller reports a partial run.
+  const std::string& readError() const { return read_error_; }
 
  private:
   void selectAndPair(const BagInputOptions& options);
+  void noteReadError(const std::exception& e, const ros::Time& last_read);
 
   rosbag::Bag bag_;
   BagTopics topics_;
@@ -189,6 +194,7 @@ class BagInput {
   std::vector<double> depth_stamps_, rgb_stamps_;  // view order
   sensor_msgs::CameraInfoConstPtr first_info_;
   std::string problem_;
+  std::string read_error_;
   InputCounts counts_;
   tf2::BufferCore tf_;
 };

@@ -2,7 +2,8 @@
 // the folder described in doc/runner_output.md (and optionally a bag of the outputs).
 //   pdt_offline BAG --out DIR [options]      (pdt_offline --help lists them)
 // Exit codes: 0 done, 1 bad arguments or configuration, 2 missing or corrupt bag,
-// 3 nothing processed (no depth or rgb topic, no depth/rgb pairs, every frame skipped).
+// 3 nothing processed (no depth or rgb topic, no depth/rgb pairs, every frame skipped),
+// 4 the bag is corrupt part-way (the frames before the damage processed, outputs written).
 #include <opencv2/core/utility.hpp>
 #include <ros/time.h>
 #include <rosbag/bag.h>
@@ -79,9 +80,11 @@ void usage(std::FILE* f) {
       "                          /mbot_person_estimated_data to this bag\n"
       "  --quiet                 no progress bar, warnings or summary\n"
       "  --help                  this text\n"
-      "Exit codes: 0 done, 1 bad arguments or configuration, 2 missing or corrupt bag,\n"
+      "Exit codes: 0 done, 1 bad arguments or configuration, 2 missing or corrupt bag\n"
+      "  (not a bag, no index: the message gives the `rosbag reindex` that repairs it),\n"
       "  3 nothing processed (no depth or rgb topic, no depth/rgb pairs, every frame\n"
-      "  skipped; the message says which).\n",
+      "  skipped; the message says which), 4 the bag is corrupt part-way: the frames\n"
+      "  before the damage are processed and written, run.json has read_error.\n",
       PDT_CONFIG_DIR, t.rgb.c_str(), t.depth.c_str(), t.camera_info.c_str(), t.odom.c_str());
 }
 
@@ -143,7 +146,9 @@ std::string num(double v) {
   return buf;
 }
 
+constexpr int kExitCorruptBag = 2;
 constexpr int kExitNothingProcessed = 3;
+constexpr int kExitPartial = 4;
 
 // The bag's topics, for messages saying what is missing.
 void printBagTopics(const pdt::BagInput& input) {
@@ -251,7 +256,7 @@ int main(int argc, char** argv) {
     input->loadStaticTransforms();
   } catch (const std::exception& e) {
     std::fprintf(stderr, "pdt_offline: %s\n", e.what());
-    return 2;
+    return kExitCorruptBag;
   }
   std::unique_ptr<pdt::Pipeline> pipeline;
   std::unique_ptr<pdt::RunWriter> writer;
@@ -311,6 +316,7 @@ int main(int argc, char** argv) {
       }
       summary.addFrame(out->record, out->detections, tracker.tracks());
       if (!odom.valid) ++summary.notes["no odometry"];
+      if (out->depth_valid_pixels == 0) ++summary.notes["no valid depth"];
       if (out->outcome == pdt::FrameOutcome::kOutOfOrder) ++summary.notes["out-of-order"];
       if (out->outcome == pdt::FrameOutcome::kReset) ++summary.notes["tracker resets"];
       ++mounting_used[out->mounting];
@@ -351,9 +357,10 @@ int main(int argc, char** argv) {
     bar.finish(index);
     std::fprintf(stderr, "pdt_offline: reading %s failed after %llu frames: %s\n",
                  opt.bag.c_str(), static_cast<unsigned long long>(index), e.what());
-    return 2;
+    return kExitCorruptBag;
   }
   bar.finish(index);
+  const std::string& read_error = input->readError();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (bag_out.isOpen()) bag_out.close();
 
@@ -390,6 +397,7 @@ int main(int argc, char** argv) {
       {"odometry_messages", std::to_string(c.odometry)},
       {"frames_without_odometry", std::to_string(summary.notes.count("no odometry") ? summary.notes.at("no odometry") : 0)},
       {"frames_with_camera_info", std::to_string(camera_info_frames)},
+      {"frames_without_depth", std::to_string(summary.notes.count("no valid depth") ? summary.notes.at("no valid depth") : 0)},
       {"late", std::to_string(c.late)},
       {"camera_info_messages", std::to_string(c.camera_info)},
       {"mounting", pdt::jsonObject(mounts, 3)}, {"floor", pdt::jsonObject(floor_json, 3)},
@@ -415,6 +423,7 @@ int main(int argc, char** argv) {
                           {"segmentation_mode", segments ? jsonString(mode) : "null"},
                           {"association", jsonString(assoc)},
                           {"frames", std::to_string(index)},
+                          {"read_error", read_error.empty() ? "null" : jsonString(read_error)},
                           {"config", pdt::jsonObject(cfg, 2)},
                           {"counts", pdt::jsonObject(counts, 2)},
                           {"input", pdt::jsonObject(input_json, 2)},
@@ -422,6 +431,11 @@ int main(int argc, char** argv) {
   } catch (const std::exception& e) {
     std::fprintf(stderr, "pdt_offline: %s\n", e.what());
     return 1;
+  }
+  if (index == 0 && !read_error.empty()) {
+    std::fprintf(stderr, "pdt_offline: 0 frames processed: %s is corrupt: %s\n",
+                 opt.bag.c_str(), read_error.c_str());
+    return kExitCorruptBag;
   }
   if (index == 0) {
     std::size_t skipped_total = 0;
@@ -457,6 +471,17 @@ int main(int argc, char** argv) {
                  "prior (tf or camera.yaml) in %zu of %llu frames; the floor was used. Last: %s\n",
                  floor_disagreements, static_cast<unsigned long long>(index),
                  last_disagreement.c_str());
+  }
+  if (summary.notes.count("no valid depth")) {
+    std::fprintf(stderr, "WARNING: %zu of %llu frames have no valid depth pixel (all 0, NaN "
+                 "or outside depth_metric.yaml's range): nobody can be detected in them\n",
+                 summary.notes.at("no valid depth"), static_cast<unsigned long long>(index));
+  }
+  if (!read_error.empty()) {
+    std::fprintf(stderr, "pdt_offline: %s is corrupt part-way: %s; the %llu frames before it "
+                 "were processed and written to %s\n", opt.bag.c_str(), read_error.c_str(),
+                 static_cast<unsigned long long>(index), opt.out.c_str());
+    return kExitPartial;
   }
   return 0;
 }

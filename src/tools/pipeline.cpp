@@ -111,15 +111,20 @@ std::optional<FrameOutput> Pipeline::process(const RgbdFrame& frame, const Odome
     skip = "rgb encoding '" + cm.encoding + "'";
     return std::nullopt;
   }
-  if (dm.width != cm.width || dm.height != cm.height || dm.width == 0 || dm.height == 0) {
+  if (dm.width == 0 || dm.height == 0 || cm.width == 0 || cm.height == 0) {
+    skip = "empty image (0 pixels)";
+    return std::nullopt;
+  }
+  if (dm.width != cm.width || dm.height != cm.height) {
     skip = "rgb/depth size mismatch";
     return std::nullopt;
   }
   cv_bridge::CvImageConstPtr raw_depth, raw_rgb;
+  DepthStats depth_stats;
   try {  // toCvShare checks step * height against the data size
     raw_depth = cv_bridge::toCvShare(frame.depth);
     raw_rgb = cv_bridge::toCvShare(frame.rgb);
-    toMetricDepth(raw_depth->image, *encoding, config_.depth_range, depth_m_);
+    depth_stats = toMetricDepth(raw_depth->image, *encoding, config_.depth_range, depth_m_);
   } catch (const std::exception&) {
     skip = "corrupt image";
     return std::nullopt;
@@ -131,6 +136,7 @@ std::optional<FrameOutput> Pipeline::process(const RgbdFrame& frame, const Odome
   }
 
   FrameOutput out;
+  out.depth_valid_pixels = depth_stats.valid_pixels;
   CameraIntrinsics k = config_.camera.fallbackFor(dm.width, dm.height);
   if (frame.info) {
     try {

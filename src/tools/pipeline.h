@@ -29,6 +29,7 @@ struct FrameOutput {
   FrameOutcome outcome = FrameOutcome::kStepped;
   bool camera_info_used = false;
   std::string mounting;  // tf | params | none
+  int depth_valid_pixels = 0;  // after the depth range: 0 = the camera saw nothing usable
 };
 
 class Pipeline {

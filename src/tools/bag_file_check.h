@@ -1,0 +1,14 @@
+// What is wrong with a file rosbag refused to open, read from its first bytes: a user gets
+// an action ("rosbag reindex X") rather than "wanted 4 bytes, read 0".
+#pragma once
+
+#include <string>
+
+namespace pdt {
+
+// Empty when the file looks like a sound ROS 1 bag (v2.0, index present and inside the
+// file); else one of: no such file, not a ROS 1 v2.0 bag, no index (the recording never
+// closed), cut short (the index lies past the end), each with what repairs it.
+std::string diagnoseUnopenableBag(const std::string& path);
+
+}  // namespace pdt
