@@ -21,6 +21,16 @@ if(PDT_SANITIZE)
   string(APPEND CMAKE_SHARED_LINKER_FLAGS " -fsanitize=address,undefined")
 endif()
 
+# libFuzzer targets (issue 12, scripts/fuzz.sh builds them with clang in .ws/build_fuzz):
+# everything in that tree is instrumented for coverage, ASan and UBSan.
+option(PDT_FUZZ "Build the libFuzzer targets of test/fuzz (needs clang)" OFF)
+if(PDT_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all
+    -fno-omit-frame-pointer)
+  string(APPEND CMAKE_EXE_LINKER_FLAGS " -fsanitize=address,undefined")
+  string(APPEND CMAKE_SHARED_LINKER_FLAGS " -fsanitize=address,undefined")
+endif()
+
 set(PDT_CATKIN_DEPS
   roscpp roslib nodelet pluginlib cv_bridge image_transport message_filters sensor_msgs nav_msgs
   geometry_msgs std_msgs visualization_msgs tf2 tf2_eigen tf2_ros tf2_geometry_msgs rosbag diagnostic_msgs diagnostic_updater)
@@ -157,6 +167,23 @@ install(DIRECTORY scripts/pdt_eval scripts/pdt_hog scripts/pdt_real scripts/pdt_
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
   PATTERN __pycache__ EXCLUDE)
 
+if(PDT_FUZZ)
+  foreach(fuzz_name depth_segmentation detector tracker bag_input)
+    set(fuzz_sources test/fuzz/fuzz_${fuzz_name}.cpp)
+    if(fuzz_name STREQUAL "bag_input")
+      list(APPEND fuzz_sources src/tools/bag_input.cpp src/tools/bag_file_check.cpp)
+    endif()
+    add_executable(pdt_fuzz_${fuzz_name} ${fuzz_sources})
+    target_include_directories(pdt_fuzz_${fuzz_name} SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+    target_link_libraries(pdt_fuzz_${fuzz_name} pdt_ros pdt_config pdt_core ${catkin_LIBRARIES})
+    add_dependencies(pdt_fuzz_${fuzz_name} ${PROJECT_NAME}_generate_messages_cpp)
+    set_target_properties(pdt_fuzz_${fuzz_name} PROPERTIES LINK_FLAGS "-fsanitize=fuzzer")
+    target_compile_definitions(pdt_fuzz_${fuzz_name} PRIVATE
+      PDT_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
+    install(TARGETS pdt_fuzz_${fuzz_name} RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+  endforeach()
+endif()
+
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
   # PCL only to read the real Kinect PCD frames in tests (binary_compressed, LZF).
@@ -168,7 +195,7 @@ if(CATKIN_ENABLE_TESTING)
     get_filename_component(test_name ${test_source} NAME_WE)
     catkin_add_gtest(pdt_${test_name} ${test_source})
     target_include_directories(pdt_${test_name} SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
-    target_link_libraries(pdt_${test_name} pdt_core ${PCL_LIBRARIES} gtest_main)
+    target_link_libraries(pdt_${test_name} pdt_config pdt_core ${PCL_LIBRARIES} gtest_main)
     target_compile_definitions(pdt_${test_name} PRIVATE
       PDT_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
   endforeach()

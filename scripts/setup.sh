@@ -3,6 +3,8 @@
 # Idempotent: apt runs only when a package is missing, pip only when requirements changed,
 # catkin_make only rebuilds what changed. Sourced by demo.sh and test.sh.
 #   env: PDT_WERROR=1 builds with -Werror (the test command sets it);
+#        PDT_WITH_FUZZ=1 also installs clang and libFuzzer (requirements/apt-fuzz.txt; the
+#        test command's fuzz smoke, scripts/fuzz.sh);
 #        PDT_WITH_RVIZ=1 also installs rviz (requirements/apt-rviz.txt, ~150 packages with
 #        Qt and OGRE: not needed headless, so not by default; demo.sh --with-rviz sets it).
 set -euo pipefail
@@ -17,6 +19,7 @@ log() { printf '[pdt setup] %s\n' "$*"; }
 install_apt_packages() {
   local lists=("$PDT_ROOT/requirements/apt.txt")
   if [ "${PDT_WITH_RVIZ:-0}" = 1 ]; then lists+=("$PDT_ROOT/requirements/apt-rviz.txt"); fi
+  if [ "${PDT_WITH_FUZZ:-0}" = 1 ]; then lists+=("$PDT_ROOT/requirements/apt-fuzz.txt"); fi
   mapfile -t wanted < <(cat "${lists[@]}" | grep -v '^\s*#' | grep -v '^\s*$')
   local missing=()
   for pkg in "${wanted[@]}"; do

@@ -3,7 +3,7 @@
 # test tier. Exits non-zero if any linter or test runner failed.
 set -uo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/setup.sh"
-PDT_WERROR=1 pdt_setup || exit 1
+PDT_WERROR=1 PDT_WITH_FUZZ=1 pdt_setup || exit 1
 cd "$PDT_ROOT" || exit 1
 # The rostests run their own master on this machine; a machine whose hostname does not
 # resolve (a container, a fresh chroot) must still reach it: use the loopback address.
@@ -32,6 +32,8 @@ run catkin_test_results catkin_test_results "$PDT_WS/build/test_results"
 run pytest python -m pytest -q test/pytest
 # The gtests and the runner again, built with AddressSanitizer + UBSan in .ws/build_san.
 run sanitizers bash scripts/sanitize.sh
+# libFuzzer smoke: each fuzz target for seconds, and every saved finding replayed.
+run fuzz-smoke bash scripts/fuzz.sh --smoke
 
 echo
 if [ ${#failed[@]} -eq 0 ]; then

@@ -11,6 +11,10 @@ namespace pdt {
 
 namespace {
 
+bool finitePose(const Pose2D& p) {
+  return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.yaw);
+}
+
 int hitsInWindow(const Track& t, int window) {
   const std::uint32_t mask = window >= 32 ? ~0u : ((1u << window) - 1u);
   return static_cast<int>(std::bitset<32>(t.hit_history & mask).count());
@@ -24,10 +28,10 @@ void blendSize(double& model, double sample, double rate) {
 }  // namespace
 
 bool isValidDetection(const Detection& d) {
-  if (!d.position.allFinite()) return false;
+  if (!d.position.allFinite() || !(d.position.norm() <= kMaxDetectionRange)) return false;
   if (!d.covariance) return true;
   const Eigen::Matrix2d& C = *d.covariance;
-  if (!C.allFinite()) return false;
+  if (!C.allFinite() || C.cwiseAbs().maxCoeff() > kMaxDetectionVariance) return false;
   const Eigen::LLT<Eigen::Matrix2d> llt(0.5 * (C + C.transpose()));
   return llt.info() == Eigen::Success;
 }
@@ -68,8 +72,16 @@ const std::vector<Track>& Tracker::step(double time, const OdometryInput& odom,
   }
   status_ = StepStatus();
   status_.accepted = true;
-  const double dt = has_time_ ? time - last_time_ : 0.0;
+  double dt = has_time_ ? time - last_time_ : 0.0;
   status_.dt = dt;
+  if (dt > params_.max_time_gap) {
+    status_.time_gap = true;
+    status_.deleted = static_cast<int>(tracks_.size());
+    for (const Track& t : tracks_) gallery_.remember(t);
+    tracks_.clear();
+    last_odom_ = OdometryInput();  // the robot moved by an unknown amount meanwhile
+    dt = 0.0;
+  }
   predictAll(dt, odom);
 
   std::vector<Detection> dets;
@@ -96,7 +108,7 @@ const std::vector<Track>& Tracker::step(double time, const OdometryInput& odom,
       missUnmatched(tracks_[i], dt);
     }
   }
-  const size_t before = tracks_.size();
+  const size_t before = tracks_.size() + static_cast<size_t>(status_.deleted);
   tracks_.erase(std::remove_if(tracks_.begin(), tracks_.end(),
                                [&](const Track& t) {
                                  if (!shouldDelete(t, time)) return false;
@@ -112,7 +124,7 @@ const std::vector<Track>& Tracker::step(double time, const OdometryInput& odom,
   last_time_ = time;
   // The last VALID pose is kept: once odometry returns, the increment from it covers the
   // frames predicted without ego-motion, so their motion is still compensated (late).
-  if (odom.valid) last_odom_ = odom;
+  if (odom.valid && !status_.odometry_jump && finitePose(odom.pose)) last_odom_ = odom;
   return tracks_;
 }
 
@@ -151,9 +163,19 @@ std::vector<int> Tracker::associate(const Eigen::MatrixXd& cost) const {
 void Tracker::predictAll(double dt, const OdometryInput& odom) {
   OdometryIncrement u;
   if (params_.ego_motion && has_time_) {
-    status_.ego_motion_applied = odom.valid && last_odom_.valid;
+    const bool usable = odom.valid && finitePose(odom.pose);
+    status_.ego_motion_applied = usable && last_odom_.valid;
     status_.odometry_missing = !status_.ego_motion_applied;
-    if (status_.ego_motion_applied) u = odometryIncrement(last_odom_.pose, odom.pose);
+    if (status_.ego_motion_applied) {
+      u = odometryIncrement(last_odom_.pose, odom.pose);
+      if (!(u.translation.norm() <= params_.max_odometry_step)) {
+        // a frame jump: the tracks stay where they were in base_link; the next increment
+        // is measured from the pose after the jump
+        status_.odometry_jump = true;
+        status_.ego_motion_applied = false;
+        last_odom_ = odom;
+      }
+    }
   }
   if (status_.ego_motion_applied) gallery_.compensate(u);
   const OdometryNoise* noise = params_.odometry_noise_enabled ? &params_.odometry_noise : nullptr;

@@ -48,6 +48,34 @@ bool readIndexPos(std::ifstream& f, std::uint64_t& index_pos) {
 
 }  // namespace
 
+std::string checkBagRecords(const std::string& path) {
+  std::ifstream f(path, std::ios::binary | std::ios::ate);
+  if (!f) return "";  // rosbag's own error says it
+  const auto size = static_cast<std::uint64_t>(f.tellg());
+  std::uint64_t pos = kMagicLen;
+  char len_bytes[4];
+  // Every record is <header_len><header><data_len><data>; neither length may run past the
+  // end of the file (rosbag would allocate what a corrupt length says: gigabytes).
+  while (pos < size) {
+    for (const char* part : {"header", "data"}) {
+      f.seekg(static_cast<std::streamoff>(pos));
+      if (size - pos < 4 || !f.read(len_bytes, 4)) {
+        return "it is corrupt: the record at byte " + std::to_string(pos) +
+               " is cut off at the end of the file (" + std::to_string(size) + " bytes)";
+      }
+      const std::uint64_t len = le32(len_bytes);
+      pos += 4;
+      if (len > size - pos) {
+        return "it is corrupt: the record at byte " + std::to_string(pos - 4) + " claims " +
+               std::to_string(len) + " bytes of " + part + ", past the end of the file (" +
+               std::to_string(size) + " bytes)";
+      }
+      pos += len;
+    }
+  }
+  return "";
+}
+
 std::string diagnoseUnopenableBag(const std::string& path) {
   std::ifstream f(path, std::ios::binary | std::ios::ate);
   if (!f) return "no such file, or it cannot be read";
@@ -64,7 +92,7 @@ std::string diagnoseUnopenableBag(const std::string& path) {
   std::uint64_t index_pos = 0;
   if (!readIndexPos(f, index_pos)) return "its header record is damaged";
   if (index_pos == 0) return "it has no index: the recording never closed; " + repair;
-  if (index_pos >= size) {
+  if (index_pos > size) {  // == size: an empty bag, no index records
     return "it is cut short: " + std::to_string(size) + " bytes, its index was to start at " +
            std::to_string(index_pos) + "; " + repair;
   }

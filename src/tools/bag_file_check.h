@@ -11,4 +11,9 @@ namespace pdt {
 // closed), cut short (the index lies past the end), each with what repairs it.
 std::string diagnoseUnopenableBag(const std::string& path);
 
+// Empty when every top-level record of the file (format 2.0) fits inside it; else where the
+// first one that does not is. Checked before rosbag opens a bag: rosbag allocates whatever
+// a record's length field says, gigabytes for a corrupt one.
+std::string checkBagRecords(const std::string& path);
+
 }  // namespace pdt

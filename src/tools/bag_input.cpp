@@ -413,6 +413,13 @@ BagInput::BagInput(const std::string& path, const BagTopics& topics, double pair
 
 BagInput::BagInput(const std::string& path, const BagInputOptions& options)
     : topics_(options.topics), tolerance_(options.pair_tolerance), tf_(ros::Duration(1e6)) {
+  if (const std::string why = diagnoseUnopenableBag(path); !why.empty()) {
+    throw std::runtime_error("cannot open bag " + path + ": " + why);
+  }
+  if (const std::string why = checkBagRecords(path); !why.empty()) {
+    throw std::runtime_error("cannot open bag " + path + ": " + why +
+                             "; `rosbag reindex " + path + "` may recover the chunks before it");
+  }
   try {
     bag_.open(path, rosbag::bagmode::Read);
   } catch (const rosbag::BagException& e) {

@@ -51,6 +51,15 @@ struct TrackerParams {
   bool odometry_noise_enabled = true;  // add the increment's uncertainty to P
   // Use a detection's own covariance when it carries one (else the sensor model).
   bool use_detection_covariance = true;
+  // An odometry increment longer than this between two steps is not motion but a jump of
+  // the odometry frame (a relocalisation, a driver restart, a corrupt message): it is not
+  // applied, and status().odometry_jump says so. m (default 2.0: 20x what a home robot
+  // drives in one 0.1 s frame).
+  double max_odometry_step = 2.0;
+  // A step more than this after the previous one cannot be predicted across: every track is
+  // handed to the re-identification gallery and the tracks start afresh, ids counting on
+  // (status().time_gap). s (default 10, twice reid_window; a dropped-out sensor, a paused bag).
+  double max_time_gap = 10.0;
 };
 
 // The robot's odometry pose (base_link in odom) at the step's time; increments between
@@ -113,7 +122,12 @@ struct TrackInFrame {
 };
 TrackInFrame toFixedFrame(const Track& track, const Pose2D& robot_in_fixed);
 
-// True if the detection can be used: finite position, finite PD covariance when given.
+// True if the detection can be used: a finite position within kMaxDetectionRange of
+// base_link, and when given a finite positive-definite covariance with variances up to
+// kMaxDetectionVariance. Farther or vaguer is no camera measurement, and the sensor model's
+// fourth power of the distance would overflow.
+constexpr double kMaxDetectionRange = 1000.0;    // m
+constexpr double kMaxDetectionVariance = 1.0e4;  // m^2
 bool isValidDetection(const Detection& d);
 
 }  // namespace pdt
