@@ -20,6 +20,11 @@ tf_timeout: 0.03
 # Odometry older than this at the detection stamp counts as missing: the filter predicts
 # without ego-motion and a throttled warning is printed; seconds (default 0.5).
 odom_stale_time: 0.5
+# Past the newest odometry message, the robot's pose is extrapolated at that message's
+# velocity (its twist) for up to this long before it counts as missing: slow odometry (a
+# 1 Hz driver) still compensates a turning robot; seconds (default 1.5; 0 = hold the pose
+# for odom_stale_time instead).
+odom_extrapolate_time: 1.5
 # A detection stamp this much earlier than the previous one means the bag restarted: the
 # tracker is reset with a warning. Smaller backward steps (and duplicates) are dropped;
 # seconds (default 1.0).

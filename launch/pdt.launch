@@ -8,6 +8,10 @@
   <arg name="start_manager" default="true"/>
   <!-- e.g. "taskset -c 1" to pin the manager to one core (scripts/bench_live_latency.py) -->
   <arg name="manager_prefix" default=""/>
+  <!-- A manager that dies (a crash in a driver's nodelet, the OOM killer) is started again
+       by roslaunch, and the stage loaders with it: they exit when their manager's bond
+       breaks and load into the new one. The tracks start afresh. -->
+  <arg name="respawn" default="true"/>
   <arg name="rgb_topic" default="/mbot06/camera/rgb/image_raw"/>
   <arg name="depth_topic" default="/mbot06/camera/depth_registered/image_raw"/>
   <arg name="camera_info_topic" default="/mbot06/camera/depth_registered/camera_info"/>
@@ -24,30 +28,35 @@
   <arg name="depth_input" value="$(eval '/pdt/depth_decoded' if arg('compressed') else arg('depth_topic'))"/>
 
   <node if="$(arg start_manager)" pkg="nodelet" type="nodelet" name="$(arg manager)"
-        args="manager" output="screen" launch-prefix="$(arg manager_prefix)"/>
+        args="manager" output="screen" launch-prefix="$(arg manager_prefix)"
+        respawn="$(arg respawn)" respawn_delay="1"/>
 
   <group ns="pdt">
     <group if="$(arg compressed)">
       <node pkg="nodelet" type="nodelet" name="decompress_rgb"
-            args="load pdt/Decompress /$(arg manager)" output="screen">
+            args="load pdt/Decompress /$(arg manager)" output="screen"
+            respawn="$(arg respawn)" respawn_delay="2">
         <remap from="in" to="$(arg rgb_topic)/compressed"/>
         <remap from="out" to="/pdt/rgb_decoded"/>
       </node>
       <node pkg="nodelet" type="nodelet" name="decompress_depth"
-            args="load pdt/Decompress /$(arg manager)" output="screen">
+            args="load pdt/Decompress /$(arg manager)" output="screen"
+            respawn="$(arg respawn)" respawn_delay="2">
         <remap from="in" to="$(arg depth_topic)/compressedDepth"/>
         <remap from="out" to="/pdt/depth_decoded"/>
       </node>
     </group>
 
     <node pkg="nodelet" type="nodelet" name="depth_metric"
-          args="load pdt/DepthMetric /$(arg manager)" output="screen">
+          args="load pdt/DepthMetric /$(arg manager)" output="screen"
+          respawn="$(arg respawn)" respawn_delay="2">
       <rosparam command="load" file="$(find pdt)/config/depth_metric.yaml"/>
       <remap from="depth" to="$(arg depth_input)"/>
     </node>
 
     <node pkg="nodelet" type="nodelet" name="segmentation"
-          args="load pdt/Segmentation /$(arg manager)" output="screen">
+          args="load pdt/Segmentation /$(arg manager)" output="screen"
+          respawn="$(arg respawn)" respawn_delay="2">
       <rosparam command="load" file="$(find pdt)/config/camera.yaml"/>
       <rosparam command="load" file="$(find pdt)/config/depth_metric.yaml"/>
       <rosparam command="load" file="$(find pdt)/config/segmentation.yaml"/>
@@ -57,7 +66,8 @@
     </node>
 
     <node pkg="nodelet" type="nodelet" name="blob_filter"
-          args="load pdt/BlobFilter /$(arg manager)" output="screen">
+          args="load pdt/BlobFilter /$(arg manager)" output="screen"
+          respawn="$(arg respawn)" respawn_delay="2">
       <rosparam command="load" file="$(find pdt)/config/camera.yaml"/>
       <rosparam command="load" file="$(find pdt)/config/depth_metric.yaml"/>
       <rosparam command="load" file="$(find pdt)/config/blob_filter.yaml"/>
@@ -66,7 +76,8 @@
     </node>
 
     <node pkg="nodelet" type="nodelet" name="detector"
-          args="load pdt/Detector /$(arg manager)" output="screen">
+          args="load pdt/Detector /$(arg manager)" output="screen"
+          respawn="$(arg respawn)" respawn_delay="2">
       <rosparam command="load" file="$(find pdt)/config/camera.yaml"/>
       <rosparam command="load" file="$(find pdt)/config/depth_metric.yaml"/>
       <rosparam command="load" file="$(find pdt)/config/person_detector.yaml"/>
@@ -76,7 +87,8 @@
     </node>
 
     <node if="$(arg tracker)" pkg="nodelet" type="nodelet" name="tracker"
-          args="load pdt/Tracker /$(arg manager)" output="screen">
+          args="load pdt/Tracker /$(arg manager)" output="screen"
+          respawn="$(arg respawn)" respawn_delay="2">
       <rosparam command="load" file="$(find pdt)/config/tracker.yaml"/>
       <remap from="odom" to="$(arg odom_topic)"/>
       <remap from="mbot_person_estimated_data" to="$(arg estimate_topic)"/>

@@ -170,6 +170,7 @@ TrackerNodeOptions loadTrackerNodeOptions(const ParamReader& r) {
   r.get("odom_frame", o.odom_frame);
   r.get("use_tf_odom", o.use_tf_odom);
   r.get("tf_timeout", o.tf_timeout);
+  r.get("odom_extrapolate_time", o.odom_extrapolate_time);
   r.get("odom_stale_time", o.odom_stale_time);
   r.get("reset_backwards_time", o.reset_backwards_time);
   r.get("estimate_includes_coasting", o.estimate_includes_coasting);

@@ -45,6 +45,7 @@ class BlobFilterNodelet : public nodelet::Nodelet {
     camera_.init(nh, pnh, getName());
     diag_.init(nh, pnh, getName(), "blob_filter",
                [this](diagnostic_updater::DiagnosticStatusWrapper& d) {
+                 camera_.addStatus(d);
                  d.add("blobs_in_last_frame", blobs_in_.load());
                  d.add("accepted_in_last_frame", accepted_.load());
                });

@@ -80,6 +80,7 @@ class DetectorNodelet : public nodelet::Nodelet {
         [](const sensor_msgs::ImageConstPtr& c) { return c->header.stamp; }, max_offset);
     diag_.init(nh, pnh, getName(), "detector",
                [this](diagnostic_updater::DiagnosticStatusWrapper& d) {
+                 camera_.addStatus(d);
                  d.add("persons_in_last_frame", persons_.load());
                  d.add("haar_layer", haar_enabled_ ? "on" : "off");
                  d.add("haar_requests_replaced", detector_->haarDroppedRequests());

@@ -41,7 +41,10 @@ class SegmentationNodelet : public nodelet::Nodelet {
     camera_.init(nh, pnh, getName());
     tracker_ = FloorTracker(params_.floor_tracking);
     diag_.init(nh, pnh, getName(), "segmentation",
-               [this](diagnostic_updater::DiagnosticStatusWrapper& d) { addFloor(d); });
+               [this](diagnostic_updater::DiagnosticStatusWrapper& d) {
+                 camera_.addStatus(d);
+                 addFloor(d);
+               });
     bool always_on = false;
     pnh.param("always_on", always_on, always_on);
     lazy_.init(

@@ -54,7 +54,8 @@ class TrackerNodelet : public nodelet::Nodelet {
       NODELET_ERROR("%s; using the default tracker node options", e.what());
     }
     session_ = std::make_unique<TrackingSession>(p, o);
-    odom_ = OdometryHistory(OdometryHistoryParams{o.odom_stale_time, o.reset_backwards_time, 5.0});
+    odom_ = OdometryHistory(OdometryHistoryParams{o.odom_stale_time, o.reset_backwards_time, 5.0,
+                                                  o.odom_extrapolate_time});
 
     diag_.init(nh, pnh, getName(), "tracker",
                [this](diagnostic_updater::DiagnosticStatusWrapper& d) { addStatus(d); });
@@ -82,11 +83,13 @@ class TrackerNodelet : public nodelet::Nodelet {
                             sub_odom_.getTopic().c_str(), msg->header.stamp.toSec());
       return;
     }
-    odom_.add(msg->header.stamp.toSec(), pose);
+    const auto& v = msg->twist.twist;
+    odom_.add(msg->header.stamp.toSec(), pose, Twist2D{v.linear.x, v.linear.y, v.angular.z});
   }
 
-  // Robot pose at `stamp`: tf, or the odometry history (interpolated, held for
-  // odom_stale_time past the newest message, otherwise invalid).
+  // Robot pose at `stamp`: tf, or the odometry history (interpolated; past the newest
+  // message extrapolated with its twist for odom_extrapolate_time, else held for
+  // odom_stale_time; otherwise invalid).
   OdometryInput odometryAt(const ros::Time& stamp) {
     OdometryInput out;
     const TrackerNodeOptions& o = session_->options();

@@ -47,12 +47,18 @@ CameraIntrinsics CameraContext::intrinsics(uint32_t width, uint32_t height) {
     std::lock_guard<std::mutex> lock(mutex_);
     info = info_;
   }
+  std::string why = "fallback (camera.yaml): no camera_info on " + info_sub_.getTopic();
   if (info) {
     try {
-      return intrinsicsFromCameraInfo(*info, width, height);
+      const CameraIntrinsics k = intrinsicsFromCameraInfo(*info, width, height);
+      std::lock_guard<std::mutex> lock(mutex_);
+      intrinsics_source_ = "camera_info";
+      intrinsics_fallback_ = false;
+      return k;
     } catch (const std::exception& e) {
       ROS_ERROR_THROTTLE(10.0, "[%s] camera_info on %s unusable (%s); using fallback intrinsics",
                          log_name_.c_str(), info_sub_.getTopic().c_str(), e.what());
+      why = "fallback (camera.yaml): camera_info unusable: " + std::string(e.what());
     }
   } else if (!warned_fallback_) {
     ROS_WARN("[%s] no camera_info on %s yet; using fallback intrinsics fx=%.1f fy=%.1f "
@@ -60,23 +66,50 @@ CameraIntrinsics CameraContext::intrinsics(uint32_t width, uint32_t height) {
              config_.fallback.fy, config_.fallback.cx, config_.fallback.cy);
     warned_fallback_ = true;
   }
+  std::lock_guard<std::mutex> lock(mutex_);
+  intrinsics_source_ = why;
+  intrinsics_fallback_ = true;
   return config_.fallbackFor(width, height);
 }
 
+void CameraContext::addStatus(diagnostic_updater::DiagnosticStatusWrapper& d) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  d.add("intrinsics", intrinsics_source_);
+  d.add("mounting_source", mounting_source_);
+  if (intrinsics_fallback_) {
+    d.mergeSummary(diagnostic_msgs::DiagnosticStatus::WARN, "no usable camera_info");
+  }
+  if (mounting_fallback_) {
+    d.mergeSummary(diagnostic_msgs::DiagnosticStatus::WARN, "no tf for the camera mounting");
+  }
+}
+
 std::optional<Eigen::Isometry3f> CameraContext::mounting(const std_msgs::Header& header) {
-  if (config_.mounting_source == "none") return std::nullopt;
+  const auto note = [this](const std::string& source, bool fallback) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    mounting_source_ = source;
+    mounting_fallback_ = fallback;
+  };
+  if (config_.mounting_source == "none") {
+    note("none (mounting_source: none): floor from the depth image", false);
+    return std::nullopt;
+  }
   if (config_.mounting_source == "tf" && tf_buffer_) {
     try {
       // The camera is rigidly mounted: the latest transform is as good as the stamped one
       // and does not fail when tf_static arrived after the first image.
       const auto tf = tf_buffer_->lookupTransform(config_.base_frame, header.frame_id, ros::Time(0));
+      note("tf", false);
       return tf2::transformToEigen(tf).cast<float>();
     } catch (const std::exception& e) {
       ROS_WARN_THROTTLE(10.0, "[%s] no tf %s <- %s (%s); using the configured mounting",
                         log_name_.c_str(), config_.base_frame.c_str(), header.frame_id.c_str(),
                         e.what());
+      note("camera.yaml: no tf " + config_.base_frame + " <- " + header.frame_id, true);
+      return config_.mounting();
     }
   }
+  note("camera.yaml (mounting_source: " + config_.mounting_source + ")", false);
   return config_.mounting();
 }
 

@@ -570,7 +570,12 @@ void BagInput::selectAndPair(const BagInputOptions& options) {
 
 void BagInput::loadOdometry(OdometryHistory& history) {
   if (topics_.odom.empty()) return;
-  std::vector<std::pair<double, Pose2D>> poses;
+  struct Sample {
+    double t;
+    Pose2D pose;
+    Twist2D twist;
+  };
+  std::vector<Sample> poses;
   ros::Time last_read;
   try {
     for (const rosbag::MessageInstance& m :
@@ -579,15 +584,17 @@ void BagInput::loadOdometry(OdometryHistory& history) {
       const auto odom = m.instantiate<nav_msgs::Odometry>();
       if (!odom) continue;
       const auto& p = odom->pose.pose;
-      poses.emplace_back(odom->header.stamp.toSec(),
-                         Pose2D{p.position.x, p.position.y, tracker_msgs::yawOf(p.orientation)});
+      const auto& v = odom->twist.twist;
+      poses.push_back({odom->header.stamp.toSec(),
+                       Pose2D{p.position.x, p.position.y, tracker_msgs::yawOf(p.orientation)},
+                       Twist2D{v.linear.x, v.linear.y, v.angular.z}});
     }
   } catch (const ros::Exception& e) {  // the poses before a corrupt chunk still serve
     noteReadError(e, last_read);
   }
   std::stable_sort(poses.begin(), poses.end(),
-                   [](const auto& a, const auto& b) { return a.first < b.first; });
-  for (const auto& [t, pose] : poses) counts_.odometry += history.add(t, pose) ? 1 : 0;
+                   [](const Sample& a, const Sample& b) { return a.t < b.t; });
+  for (const Sample& s : poses) counts_.odometry += history.add(s.t, s.pose, s.twist) ? 1 : 0;
 }
 
 void BagInput::loadStaticTransforms() {

@@ -231,7 +231,7 @@ int main(int argc, char** argv) {
   std::unique_ptr<pdt::BagInput> input;
   pdt::OdometryHistory odometry(pdt::OdometryHistoryParams{
       config.node.odom_stale_time, config.node.reset_backwards_time,
-      std::numeric_limits<double>::infinity()});
+      std::numeric_limits<double>::infinity(), config.node.odom_extrapolate_time});
   pdt::BagInputOptions input_options;
   input_options.topics = opt.topics;
   input_options.given = opt.given;

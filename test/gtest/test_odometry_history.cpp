@@ -62,4 +62,36 @@ TEST(OdometryHistory, KeepWindowDropsOldPoses) {
   EXPECT_TRUE(h.at(6.0).valid);
 }
 
+// 1 Hz odometry of a robot driving a circle (0.5 m/s, 0.5 rad/s): between messages the
+// pose is extrapolated along the arc with the newest twist, which holding it would miss.
+TEST(OdometryHistory, ExtrapolatesAlongTheArcWithTheTwist) {
+  const double v = 0.5, w = 0.5, r = v / w;
+  const auto on_circle = [&](double t) {
+    return pdt::Pose2D{r * std::sin(w * t), r * (1.0 - std::cos(w * t)), w * t};
+  };
+  pdt::OdometryHistory h(pdt::OdometryHistoryParams{0.5, 1.0, 5.0, 1.5});
+  ASSERT_TRUE(h.add(0.0, on_circle(0.0), pdt::Twist2D{v, 0.0, w}));
+  ASSERT_TRUE(h.add(1.0, on_circle(1.0), pdt::Twist2D{v, 0.0, w}));
+  for (double t : {1.2, 1.5, 1.9, 2.4}) {
+    const pdt::OdometryInput o = h.at(t);
+    ASSERT_TRUE(o.valid) << t;
+    EXPECT_NEAR(o.pose.x, on_circle(t).x, 1e-9) << t;
+    EXPECT_NEAR(o.pose.y, on_circle(t).y, 1e-9) << t;
+    EXPECT_NEAR(o.pose.yaw, on_circle(t).yaw, 1e-9) << t;
+  }
+  EXPECT_FALSE(h.at(2.6).valid);  // past extrapolate_time: missing
+}
+
+TEST(OdometryHistory, WithoutTwistOrExtrapolationThePoseIsHeld) {
+  pdt::OdometryHistory held(pdt::OdometryHistoryParams{0.5, 1.0, 5.0, 0.0});
+  ASSERT_TRUE(held.add(1.0, pdt::Pose2D{1.0, 0.0, 0.0}, pdt::Twist2D{1.0, 0.0, 0.0}));
+  EXPECT_NEAR(held.at(1.4).pose.x, 1.0, 1e-12);
+  EXPECT_FALSE(held.at(1.6).valid);
+  pdt::OdometryHistory no_twist(pdt::OdometryHistoryParams{0.5, 1.0, 5.0, 1.5});
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  ASSERT_TRUE(no_twist.add(1.0, pdt::Pose2D{1.0, 0.0, 0.0}, pdt::Twist2D{nan, 0.0, 0.0}));
+  EXPECT_NEAR(no_twist.at(1.4).pose.x, 1.0, 1e-12);  // a NaN twist is no twist
+  EXPECT_FALSE(no_twist.at(1.6).valid);
+}
+
 }  // namespace

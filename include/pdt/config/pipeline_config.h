@@ -33,6 +33,7 @@ struct TrackerNodeOptions {
   bool use_tf_odom = false;
   double tf_timeout = 0.03;           // s, use_tf_odom's wait for the stamped transform
   double odom_stale_time = 0.5;       // s
+  double odom_extrapolate_time = 1.5; // s, at the newest odometry message's twist
   double reset_backwards_time = 1.0;  // s
   bool estimate_includes_coasting = true;
 };

@@ -4,6 +4,7 @@
 
 #include <deque>
 #include <limits>
+#include <optional>
 
 #include "pdt/core/ego_motion.h"
 #include "pdt/core/tracker.h"
@@ -18,6 +19,15 @@ struct OdometryHistoryParams {
   // Poses older than the newest by more than this are dropped (s; default 5, the nodelet;
   // the offline runner pre-loads a whole bag and keeps everything).
   double keep = 5.0;
+  // Past the newest pose, when it came with the robot's velocity (nav_msgs/Odometry's
+  // twist), the pose is extrapolated at that constant velocity for up to this long instead
+  // of held: slow odometry (1 Hz) still compensates a turning robot (s, default 0 = hold).
+  double extrapolate_time = 0.0;
+};
+
+// The robot's velocity in base_link (REP 105: the twist of nav_msgs/Odometry).
+struct Twist2D {
+  double vx = 0.0, vy = 0.0, wz = 0.0;  // m/s, m/s, rad/s
 };
 
 class OdometryHistory {
@@ -27,9 +37,11 @@ class OdometryHistory {
   // Appends the pose of time t (s). Out-of-order or duplicate times are ignored (false);
   // a restart (see reset_backwards) clears the history first.
   bool add(double t, const Pose2D& pose);
+  bool add(double t, const Pose2D& pose, const Twist2D& twist);
 
-  // Pose at t: interpolated between the neighbouring poses (yaw along the shorter arc),
-  // the newest pose up to stale_time past it, otherwise invalid (also before the oldest).
+  // Pose at t: interpolated between the neighbouring poses (yaw along the shorter arc);
+  // past the newest, extrapolated with its twist up to extrapolate_time, else the newest
+  // pose held up to stale_time; otherwise invalid (also before the oldest).
   OdometryInput at(double t) const;
 
   bool empty() const { return poses_.empty(); }
@@ -40,7 +52,9 @@ class OdometryHistory {
   struct Stamped {
     double t;
     Pose2D pose;
+    std::optional<Twist2D> twist;
   };
+  bool append(double t, const Pose2D& pose, const std::optional<Twist2D>& twist);
   OdometryHistoryParams params_;
   std::deque<Stamped> poses_;
 };

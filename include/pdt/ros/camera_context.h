@@ -5,6 +5,7 @@
 // loads into every depth stage: one range for the whole graph).
 #pragma once
 
+#include <diagnostic_updater/DiagnosticStatusWrapper.h>
 #include <ros/ros.h>
 #include <sensor_msgs/CameraInfo.h>
 #include <std_msgs/Header.h>
@@ -38,6 +39,11 @@ class CameraContext {
   const std::string& baseFrame() const { return config_.base_frame; }
   const DepthRange& depthRange() const { return range_; }
 
+  // Where the last frame's intrinsics and mounting came from ("camera_info", "fallback: no
+  // camera_info on /topic", "tf", "camera.yaml: no tf base_link <- frame", ...), for the
+  // stage's /diagnostics status; a fallback makes it WARN.
+  void addStatus(diagnostic_updater::DiagnosticStatusWrapper& d);
+
  private:
   void onCameraInfo(const sensor_msgs::CameraInfoConstPtr& info);
 
@@ -47,6 +53,9 @@ class CameraContext {
   std::mutex mutex_;
   sensor_msgs::CameraInfoConstPtr info_;
   bool warned_fallback_ = false;
+  std::string intrinsics_source_ = "no frame yet";  // guarded by mutex_
+  std::string mounting_source_ = "no frame yet";
+  bool intrinsics_fallback_ = false, mounting_fallback_ = false;
   ros::Subscriber info_sub_;
   std::unique_ptr<tf2_ros::Buffer> tf_buffer_;
   std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
