@@ -116,12 +116,21 @@ target_compile_definitions(pdt_bench_peers PRIVATE PDT_SOURCE_DIR="${PROJECT_SOU
 add_dependencies(pdt_bench_peers ${PROJECT_NAME}_generate_messages_cpp)
 list(APPEND PDT_BENCH_TARGETS pdt_bench_peers)
 
+# src/tools/bag_file_check.cpp decompresses chunks itself (lz4, bz2) to check a bag's
+# records before rosbag parses them.
+find_library(PDT_ROSLZ4_LIBRARY roslz4)
+find_library(PDT_BZ2_LIBRARY bz2)
+if(NOT PDT_ROSLZ4_LIBRARY OR NOT PDT_BZ2_LIBRARY)
+  message(FATAL_ERROR "libroslz4 and libbz2 are needed (libroslz4-dev, libbz2-dev)")
+endif()
+set(PDT_BAG_CHECK_LIBRARIES ${PDT_ROSLZ4_LIBRARY} ${PDT_BZ2_LIBRARY})
+
 # Offline runner: the core pipeline over a bag, synchronously, no master.
 add_executable(pdt_offline src/tools/offline_runner.cpp src/tools/bag_input.cpp
   src/tools/bag_file_check.cpp
   src/tools/pipeline.cpp src/tools/progress.cpp src/tools/run_output.cpp)
 target_include_directories(pdt_offline SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
-target_link_libraries(pdt_offline pdt_ros pdt_core ${catkin_LIBRARIES})
+target_link_libraries(pdt_offline pdt_ros pdt_core ${catkin_LIBRARIES} ${PDT_BAG_CHECK_LIBRARIES})
 add_dependencies(pdt_offline ${PROJECT_NAME}_generate_messages_cpp)
 target_compile_definitions(pdt_offline PRIVATE PDT_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
 
@@ -175,7 +184,8 @@ if(PDT_FUZZ)
     endif()
     add_executable(pdt_fuzz_${fuzz_name} ${fuzz_sources})
     target_include_directories(pdt_fuzz_${fuzz_name} SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
-    target_link_libraries(pdt_fuzz_${fuzz_name} pdt_ros pdt_config pdt_core ${catkin_LIBRARIES})
+    target_link_libraries(pdt_fuzz_${fuzz_name} pdt_ros pdt_config pdt_core ${catkin_LIBRARIES}
+      ${PDT_BAG_CHECK_LIBRARIES})
     add_dependencies(pdt_fuzz_${fuzz_name} ${PROJECT_NAME}_generate_messages_cpp)
     set_target_properties(pdt_fuzz_${fuzz_name} PROPERTIES LINK_FLAGS "-fsanitize=fuzzer")
     target_compile_definitions(pdt_fuzz_${fuzz_name} PRIVATE
@@ -217,7 +227,7 @@ if(CATKIN_ENABLE_TESTING)
     target_include_directories(pdt_${test_name} SYSTEM PRIVATE ${catkin_INCLUDE_DIRS}
       ${PCL_INCLUDE_DIRS})
     target_link_libraries(pdt_${test_name} pdt_ros pdt_core ${catkin_LIBRARIES}
-      ${PCL_LIBRARIES} gtest_main)
+      ${PCL_LIBRARIES} ${PDT_BAG_CHECK_LIBRARIES} gtest_main)
     add_dependencies(pdt_${test_name} ${PROJECT_NAME}_generate_messages_cpp)
     target_compile_definitions(pdt_${test_name} PRIVATE
       PDT_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")

@@ -1,5 +1,8 @@
 #include "bag_file_check.h"
 
+#include <bzlib.h>
+#include <roslz4/lz4s.h>
+
 #include <cstdint>
 #include <cstring>
 #include <fstream>
@@ -48,16 +51,99 @@ bool readIndexPos(std::ifstream& f, std::uint64_t& index_pos) {
 
 }  // namespace
 
+namespace {
+
+// The value of header field `name` ("op", "compression", "size"), or "" when absent.
+std::string headerField(const std::vector<char>& header, const char* name) {
+  const std::size_t n = std::strlen(name);
+  for (std::size_t pos = 0; pos + 4 <= header.size();) {
+    const std::uint32_t len = le32(&header[pos]);
+    if (len > header.size() - pos - 4) return "";
+    const char* field = &header[pos + 4];
+    if (len > n && std::memcmp(field, name, n) == 0 && field[n] == '=') {
+      return std::string(field + n + 1, len - n - 1);
+    }
+    pos += 4 + len;
+  }
+  return "";
+}
+
+// The records inside a chunk's (decompressed) data: the same <len><header><len><data> walk
+// as the file's, and every header's fields inside their header. rosbag parses these without
+// checking a header's length against the chunk (a heap over-read on a corrupt one).
+std::string checkChunkRecords(const std::vector<char>& data, std::uint64_t chunk_pos) {
+  const auto at = [&](std::size_t p) {
+    return "it is corrupt: the chunk at byte " + std::to_string(chunk_pos) +
+           " holds a record at offset " + std::to_string(p) + " that ";
+  };
+  for (std::size_t pos = 0; pos < data.size();) {
+    const std::size_t record = pos;
+    for (int part = 0; part < 2; ++part) {
+      if (data.size() - pos < 4) return at(record) + "is cut off";
+      const std::uint32_t len = le32(&data[pos]);
+      pos += 4;
+      if (len > data.size() - pos) return at(record) + "runs past the chunk's end";
+      if (part == 0) {
+        for (std::size_t f = pos; f < pos + len;) {
+          if (pos + len - f < 4) return at(record) + "has a cut-off header field";
+          const std::uint32_t field = le32(&data[f]);
+          if (field > pos + len - f - 4) return at(record) + "has a header field past its header";
+          f += 4 + field;
+        }
+      }
+      pos += len;
+    }
+  }
+  return "";
+}
+
+// A chunk's data decompressed into `out` (its header's size), or why it cannot be.
+std::string decompressChunk(const std::vector<char>& header, std::vector<char>& in,
+                            std::vector<char>& out, std::uint64_t chunk_pos) {
+  const std::string compression = headerField(header, "compression");
+  const std::string size_field = headerField(header, "size");
+  if (compression == "none") {
+    out.swap(in);
+    return "";
+  }
+  if (size_field.size() != 4) return "";  // rosbag reports a malformed chunk header itself
+  unsigned int size = le32(size_field.data());
+  // lz4 and bz2 expand at most ~255x and ~100x: a larger claim is a corrupt field.
+  if (size > 256ull * in.size() + 1024) {
+    return "it is corrupt: the chunk at byte " + std::to_string(chunk_pos) + " claims " +
+           std::to_string(size) + " bytes decompressed from " + std::to_string(in.size());
+  }
+  out.resize(size);
+  int rc = 0;
+  if (compression == "lz4") {
+    rc = roslz4_buffToBuffDecompress(in.data(), static_cast<unsigned int>(in.size()),
+                                     out.data(), &size) == ROSLZ4_OK ? 0 : 1;
+  } else if (compression == "bz2") {
+    rc = BZ2_bzBuffToBuffDecompress(out.data(), &size, in.data(),
+                                    static_cast<unsigned int>(in.size()), 0, 0) == BZ_OK ? 0 : 1;
+  } else {
+    return "";  // an unknown compression: rosbag says so
+  }
+  // A chunk that does not decompress is rosbag's to report (the runner keeps the frames
+  // before it); only a decompressed one is walked.
+  out.resize(rc == 0 ? size : 0);
+  return "";
+}
+
+}  // namespace
+
 std::string checkBagRecords(const std::string& path) {
   std::ifstream f(path, std::ios::binary | std::ios::ate);
   if (!f) return "";  // rosbag's own error says it
   const auto size = static_cast<std::uint64_t>(f.tellg());
   std::uint64_t pos = kMagicLen;
   char len_bytes[4];
+  std::vector<char> header, data, plain;
   // Every record is <header_len><header><data_len><data>; neither length may run past the
   // end of the file (rosbag would allocate what a corrupt length says: gigabytes).
   while (pos < size) {
-    for (const char* part : {"header", "data"}) {
+    const std::uint64_t record = pos;
+    for (int part = 0; part < 2; ++part) {
       f.seekg(static_cast<std::streamoff>(pos));
       if (size - pos < 4 || !f.read(len_bytes, 4)) {
         return "it is corrupt: the record at byte " + std::to_string(pos) +
@@ -67,8 +153,20 @@ std::string checkBagRecords(const std::string& path) {
       pos += 4;
       if (len > size - pos) {
         return "it is corrupt: the record at byte " + std::to_string(pos - 4) + " claims " +
-               std::to_string(len) + " bytes of " + part + ", past the end of the file (" +
-               std::to_string(size) + " bytes)";
+               std::to_string(len) + " bytes of " + (part == 0 ? "header" : "data") +
+               ", past the end of the file (" + std::to_string(size) + " bytes)";
+      }
+      std::vector<char>& buf = part == 0 ? header : data;
+      const bool chunk = part == 1 && headerField(header, "op") == std::string(1, '\x05');
+      if (part == 0 || chunk) {
+        buf.resize(len);
+        if (!f.read(buf.data(), static_cast<std::streamsize>(len))) return "";
+      }
+      if (chunk) {
+        if (std::string why = decompressChunk(header, data, plain, record); !why.empty()) {
+          return why;
+        }
+        if (std::string why = checkChunkRecords(plain, record); !why.empty()) return why;
       }
       pos += len;
     }

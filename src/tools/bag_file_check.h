@@ -11,9 +11,11 @@ namespace pdt {
 // closed), cut short (the index lies past the end), each with what repairs it.
 std::string diagnoseUnopenableBag(const std::string& path);
 
-// Empty when every top-level record of the file (format 2.0) fits inside it; else where the
-// first one that does not is. Checked before rosbag opens a bag: rosbag allocates whatever
-// a record's length field says, gigabytes for a corrupt one.
+// Empty when every top-level record of the file (format 2.0) fits inside it, and every
+// record inside every chunk (decompressed: none, lz4, bz2) fits inside its chunk with its
+// header fields inside its header; else where the first one that does not is. Checked
+// before rosbag opens a bag: rosbag allocates whatever a record's length says (gigabytes for
+// a corrupt one) and parses a chunk's headers without bounds (a heap over-read).
 std::string checkBagRecords(const std::string& path);
 
 }  // namespace pdt
