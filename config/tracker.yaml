@@ -33,10 +33,11 @@ reset_backwards_time: 1.0
 ego_motion: true
 # Add the odometry increment's uncertainty (2 % of distance and angle) to P (default true).
 odometry_noise: true
-# An odometry increment longer than this between two frames is a jump of the odometry frame
-# (relocalisation, driver restart, corrupt message), not motion: it is not applied, m
-# (default 2.0: 20x what a home robot drives in a 0.1 s frame).
-max_odometry_step: 2.0
+# An odometry increment faster than this (plus 0.1 m) since the last pose used is a jump of
+# the odometry frame (relocalisation, driver restart, corrupt message), not motion: it is
+# not applied. After an outage the late increment covers the outage, so the bound grows
+# with it; m/s (default 5.0: over three times a home robot's top speed).
+max_odometry_speed: 5.0
 # A frame more than this after the previous one cannot be predicted across: the tracks go
 # to the re-identification gallery and tracking starts afresh, ids counting on; s (default
 # 10, twice reid_window).

@@ -159,7 +159,7 @@ TrackerParams loadTrackerParams(const ParamReader& r) {
   r.get("ego_motion", p.ego_motion);
   r.get("odometry_noise", p.odometry_noise_enabled);
   r.get("use_detection_covariance", p.use_detection_covariance);
-  r.get("max_odometry_step", p.max_odometry_step);
+  r.get("max_odometry_speed", p.max_odometry_speed);
   r.get("max_time_gap", p.max_time_gap);
   return p;
 }

@@ -82,7 +82,7 @@ const std::vector<Track>& Tracker::step(double time, const OdometryInput& odom,
     last_odom_ = OdometryInput();  // the robot moved by an unknown amount meanwhile
     dt = 0.0;
   }
-  predictAll(dt, odom);
+  predictAll(time, dt, odom);
 
   std::vector<Detection> dets;
   std::vector<Eigen::Matrix2d> R;
@@ -124,7 +124,10 @@ const std::vector<Track>& Tracker::step(double time, const OdometryInput& odom,
   last_time_ = time;
   // The last VALID pose is kept: once odometry returns, the increment from it covers the
   // frames predicted without ego-motion, so their motion is still compensated (late).
-  if (odom.valid && !status_.odometry_jump && finitePose(odom.pose)) last_odom_ = odom;
+  if (odom.valid && !status_.odometry_jump && finitePose(odom.pose)) {
+    last_odom_ = odom;
+    last_odom_time_ = time;
+  }
   return tracks_;
 }
 
@@ -160,7 +163,7 @@ std::vector<int> Tracker::associate(const Eigen::MatrixXd& cost) const {
   return result;
 }
 
-void Tracker::predictAll(double dt, const OdometryInput& odom) {
+void Tracker::predictAll(double time, double dt, const OdometryInput& odom) {
   OdometryIncrement u;
   if (params_.ego_motion && has_time_) {
     const bool usable = odom.valid && finitePose(odom.pose);
@@ -168,12 +171,14 @@ void Tracker::predictAll(double dt, const OdometryInput& odom) {
     status_.odometry_missing = !status_.ego_motion_applied;
     if (status_.ego_motion_applied) {
       u = odometryIncrement(last_odom_.pose, odom.pose);
-      if (!(u.translation.norm() <= params_.max_odometry_step)) {
+      const double reach = 0.1 + params_.max_odometry_speed * (time - last_odom_time_);
+      if (!(u.translation.norm() <= reach)) {
         // a frame jump: the tracks stay where they were in base_link; the next increment
         // is measured from the pose after the jump
         status_.odometry_jump = true;
         status_.ego_motion_applied = false;
         last_odom_ = odom;
+        last_odom_time_ = time;
       }
     }
   }

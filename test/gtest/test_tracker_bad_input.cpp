@@ -96,6 +96,17 @@ TEST(TrackerBadInput, OdometryJumpIsNotApplied) {
   EXPECT_NEAR(tracker.tracks()[0].kf.x(0), 1.9, 0.1);
 }
 
+// After 4 s without odometry the robot has driven 3 m: the late increment is motion (0.75
+// m/s), not a jump, and compensates the tracks when odometry returns.
+TEST(TrackerBadInput, LateIncrementAfterAnOutageIsApplied) {
+  double t = 0.0;
+  Tracker tracker = withOneTrack(t);
+  for (int k = 0; k < 60; ++k, t += 1.0 / 15.0) tracker.step(t, OdometryInput(), {});
+  tracker.step(t, odom(3.0, 0.0, 0.0), {});
+  EXPECT_TRUE(tracker.status().ego_motion_applied);
+  EXPECT_FALSE(tracker.status().odometry_jump);
+}
+
 TEST(TrackerBadInput, NonFiniteOdometryCountsAsMissing) {
   double t = 0.0;
   Tracker tracker = withOneTrack(t);

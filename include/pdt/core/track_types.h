@@ -60,7 +60,7 @@ struct StepStatus {
   bool accepted = false;            // false: time did not advance, nothing changed
   bool ego_motion_applied = false;  // false on the first frame or without valid odometry
   bool odometry_missing = false;    // compensation wanted but odometry invalid
-  bool odometry_jump = false;       // an increment beyond max_odometry_step, not applied
+  bool odometry_jump = false;       // an increment beyond max_odometry_speed, not applied
   bool time_gap = false;            // more than max_time_gap since the last step: restarted
   double dt = 0.0;                  // s since the previous accepted step
   int detections_rejected = 0;      // non-finite position / covariance

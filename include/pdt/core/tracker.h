@@ -51,11 +51,12 @@ struct TrackerParams {
   bool odometry_noise_enabled = true;  // add the increment's uncertainty to P
   // Use a detection's own covariance when it carries one (else the sensor model).
   bool use_detection_covariance = true;
-  // An odometry increment longer than this between two steps is not motion but a jump of
-  // the odometry frame (a relocalisation, a driver restart, a corrupt message): it is not
-  // applied, and status().odometry_jump says so. m (default 2.0: 20x what a home robot
-  // drives in one 0.1 s frame).
-  double max_odometry_step = 2.0;
+  // An odometry increment faster than this (plus 0.1 m for jitter) since the last pose used
+  // is not motion but a jump of the odometry frame (a relocalisation, a driver restart, a
+  // corrupt message): it is not applied, and status().odometry_jump says so. m/s (default
+  // 5: over three times a home robot's top speed). After an odometry outage the late
+  // increment covers the whole outage, so the bound grows with it.
+  double max_odometry_speed = 5.0;
   // A step more than this after the previous one cannot be predicted across: every track is
   // handed to the re-identification gallery and the tracks start afresh, ids counting on
   // (status().time_gap). s (default 10, twice reid_window; a dropped-out sensor, a paused bag).
@@ -94,7 +95,7 @@ class Tracker {
   double lastTime() const { return last_time_; }
 
  private:
-  void predictAll(double dt, const OdometryInput& odom);
+  void predictAll(double time, double dt, const OdometryInput& odom);
   std::vector<int> associate(const Eigen::MatrixXd& cost) const;
   void updateMatched(Track& t, const Detection& d, double time);
   void missUnmatched(Track& t, double dt);
@@ -111,6 +112,7 @@ class Tracker {
   bool has_time_ = false;
   double last_time_ = 0.0;
   OdometryInput last_odom_;
+  double last_odom_time_ = 0.0;  // s, the step that last_odom_ is the pose of
 };
 
 // A track's state in a fixed frame (e.g. odom, REP 105) given the robot's pose in it.
