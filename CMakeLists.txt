@@ -164,6 +164,7 @@ catkin_install_python(PROGRAMS
   scripts/bench_peers.py
   scripts/bench_python_binding.py
   scripts/bench_scaling.py
+  scripts/soak.py
   scripts/bench_render.py
   scripts/pdt_contact_sheet
   scripts/pdt_evaluate
@@ -172,7 +173,7 @@ catkin_install_python(PROGRAMS
   scripts/train_hog_svm.py
   scripts/tune_hog_threshold.py
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
-install(DIRECTORY scripts/pdt_eval scripts/pdt_hog scripts/pdt_real scripts/pdt_synth
+install(DIRECTORY scripts/pdt_eval scripts/pdt_faults scripts/pdt_hog scripts/pdt_real scripts/pdt_synth
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
   PATTERN __pycache__ EXCLUDE)
 
