@@ -27,32 +27,6 @@ std::uint64_t le64(const char* p) {
   return v;
 }
 
-// The bag header record's index_pos field (format 2.0: a header of len-prefixed
-// "name=value" fields right after the version line), or false when it cannot be read.
-bool readIndexPos(std::ifstream& f, std::uint64_t& index_pos) {
-  char len_bytes[4];
-  if (!f.read(len_bytes, 4)) return false;
-  const std::uint32_t len = le32(len_bytes);
-  if (len == 0 || len > 4096) return false;
-  std::vector<char> header(len);
-  if (!f.read(header.data(), len)) return false;
-  for (std::size_t pos = 0; pos + 4 <= len;) {
-    const std::uint32_t field = le32(&header[pos]);
-    if (field > len - pos - 4) return false;
-    const char* name = &header[pos + 4];
-    if (field == 18 && std::memcmp(name, "index_pos=", 10) == 0) {
-      index_pos = le64(name + 10);
-      return true;
-    }
-    pos += 4 + field;
-  }
-  return false;
-}
-
-}  // namespace
-
-namespace {
-
 // The value of header field `name` ("op", "compression", "size"), or "" when absent.
 std::string headerField(const std::vector<char>& header, const char* name) {
   const std::size_t n = std::strlen(name);
@@ -66,6 +40,21 @@ std::string headerField(const std::vector<char>& header, const char* name) {
     pos += 4 + len;
   }
   return "";
+}
+
+// The bag header record's index_pos field (format 2.0: a header of len-prefixed
+// "name=value" fields right after the version line), or false when it cannot be read.
+bool readIndexPos(std::ifstream& f, std::uint64_t& index_pos) {
+  char len_bytes[4];
+  if (!f.read(len_bytes, 4)) return false;
+  const std::uint32_t len = le32(len_bytes);
+  if (len == 0 || len > 4096) return false;
+  std::vector<char> header(len);
+  if (!f.read(header.data(), len)) return false;
+  const std::string value = headerField(header, "index_pos");
+  if (value.size() != 8) return false;
+  index_pos = le64(value.data());
+  return true;
 }
 
 // The records inside a chunk's (decompressed) data: the same <len><header><len><data> walk
@@ -100,6 +89,7 @@ std::string checkChunkRecords(const std::vector<char>& data, std::uint64_t chunk
 // A chunk's data decompressed into `out` (its header's size), or why it cannot be.
 std::string decompressChunk(const std::vector<char>& header, std::vector<char>& in,
                             std::vector<char>& out, std::uint64_t chunk_pos) {
+  out.clear();  // nothing to walk unless decompressed below
   const std::string compression = headerField(header, "compression");
   const std::string size_field = headerField(header, "size");
   if (compression == "none") {
