@@ -33,7 +33,8 @@ endif()
 
 set(PDT_CATKIN_DEPS
   roscpp roslib nodelet pluginlib cv_bridge image_transport message_filters sensor_msgs nav_msgs
-  geometry_msgs std_msgs visualization_msgs tf2 tf2_eigen tf2_ros tf2_geometry_msgs rosbag diagnostic_msgs diagnostic_updater)
+  geometry_msgs std_msgs visualization_msgs tf2 tf2_eigen tf2_ros tf2_geometry_msgs rosbag roslz4
+  diagnostic_msgs diagnostic_updater)
 find_package(catkin REQUIRED COMPONENTS ${PDT_CATKIN_DEPS} message_generation)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs objdetect)
 find_package(Eigen3 REQUIRED)
@@ -116,14 +117,10 @@ target_compile_definitions(pdt_bench_peers PRIVATE PDT_SOURCE_DIR="${PROJECT_SOU
 add_dependencies(pdt_bench_peers ${PROJECT_NAME}_generate_messages_cpp)
 list(APPEND PDT_BENCH_TARGETS pdt_bench_peers)
 
-# src/tools/bag_file_check.cpp decompresses chunks itself (lz4, bz2) to check a bag's
-# records before rosbag parses them.
-find_library(PDT_ROSLZ4_LIBRARY roslz4)
-find_library(PDT_BZ2_LIBRARY bz2)
-if(NOT PDT_ROSLZ4_LIBRARY OR NOT PDT_BZ2_LIBRARY)
-  message(FATAL_ERROR "libroslz4 and libbz2 are needed (libroslz4-dev, libbz2-dev)")
-endif()
-set(PDT_BAG_CHECK_LIBRARIES ${PDT_ROSLZ4_LIBRARY} ${PDT_BZ2_LIBRARY})
+# src/tools/bag_file_check.cpp decompresses chunks itself (lz4 through roslz4, bz2) to
+# check a bag's records before rosbag parses them.
+find_package(BZip2 REQUIRED)
+set(PDT_BAG_CHECK_LIBRARIES ${BZIP2_LIBRARIES})
 
 # Offline runner: the core pipeline over a bag, synchronously, no master.
 add_executable(pdt_offline src/tools/offline_runner.cpp src/tools/bag_input.cpp

@@ -36,6 +36,11 @@
   <depend>libopencv-dev</depend>
   <depend>eigen</depend>
   <depend>yaml-cpp</depend>
+  <!-- the Python module (pdt._core) and the bag check's own chunk decompression -->
+  <build_depend>pybind11-dev</build_depend>
+  <build_depend>python3-dev</build_depend>
+  <depend>roslz4</depend>
+  <depend>bzip2</depend>
 
   <build_depend>message_generation</build_depend>
   <build_export_depend>message_runtime</build_export_depend>
