@@ -5,7 +5,8 @@
 # target the executions, the coverage (edges, features), the corpus and the findings.
 #   bash scripts/fuzz.sh [--runs N] [--smoke] [--only TARGET]
 # --runs N   executions per target (default 100000)
-# --smoke    a few seconds per target plus its regression inputs: what the test command runs
+# --smoke    a fixed-seed run of a few seconds per target plus its regression inputs: what
+#            the test command runs
 # Corpora grow in out/fuzz/corpus/<target>; a crashing input is saved in
 # out/fuzz/findings/<target>/ (copy it to test/fuzz/regressions/<target>/ with the fix: every
 # smoke run replays those). Exits non-zero on a finding or a failed build.
@@ -21,7 +22,7 @@ while [ $# -gt 0 ]; do
     --runs) RUNS=$2; shift 2 ;;
     --smoke) SMOKE=1; shift ;;
     --only) ONLY=$2; shift 2 ;;
-    -h|--help) sed -n 2,11p "$0"; exit 0 ;;
+    -h|--help) sed -n 2,12p "$0"; exit 0 ;;
     *) echo "fuzz.sh: unknown argument $1" >&2; exit 1 ;;
   esac
 done
@@ -56,6 +57,7 @@ report=$OUT/report.md
 for t in "${TARGETS[@]}"; do
   bin=$PDT_WS/devel_fuzz/lib/pdt/pdt_fuzz_$t
   corpus=$OUT/corpus/$t
+  [ "$SMOKE" = 1 ] && corpus=$(mktemp -d)  # from the seeds only: the same run everywhere
   findings=$OUT/findings/$t
   mkdir -p "$corpus" "$findings"
   seeds=()
@@ -70,7 +72,15 @@ for t in "${TARGETS[@]}"; do
     echo "[fuzz] $t: $(ls "$regressions" | wc -l) regression inputs pass"
   fi
   limit=(-runs="$RUNS")
-  [ "$SMOKE" = 1 ] && limit=(-max_total_time=8)
+  if [ "$SMOKE" = 1 ]; then
+    # A fixed seed and run count: the test command's smoke is the same run every time (a
+    # new finding must not make CI flaky), a few seconds per target.
+    case $t in
+      tracker) limit=(-runs=20000 -seed=1) ;;
+      bag_input) limit=(-runs=200 -seed=1) ;;
+      *) limit=(-runs=3000 -seed=1) ;;
+    esac
+  fi
   start=$(date +%s)
   touch "$OUT/$t.start"
   "$bin" "${limit[@]}" -print_final_stats=1 -max_len=65536 -rss_limit_mb=4096 \

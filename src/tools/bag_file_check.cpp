@@ -57,6 +57,20 @@ bool readIndexPos(std::ifstream& f, std::uint64_t& index_pos) {
   return true;
 }
 
+// What is wrong with a record header's fields ("" = nothing): each is <len>name=value and
+// lies inside the header. rosbag's ros::Header::parse over-reads the heap on a field that
+// does not (found by pdt_fuzz_bag_input in chunk records and in connection records).
+std::string checkHeaderFields(const char* h, std::size_t len) {
+  for (std::size_t f = 0; f < len;) {
+    if (len - f < 4) return "has a cut-off header field";
+    const std::uint32_t field = le32(h + f);
+    if (field > len - f - 4) return "has a header field past its header";
+    if (std::memchr(h + f + 4, '=', field) == nullptr) return "has a header field without '='";
+    f += 4 + field;
+  }
+  return "";
+}
+
 // The records inside a chunk's (decompressed) data: the same <len><header><len><data> walk
 // as the file's, and every header's fields inside their header. rosbag parses these without
 // checking a header's length against the chunk (a heap over-read on a corrupt one).
@@ -73,11 +87,8 @@ std::string checkChunkRecords(const std::vector<char>& data, std::uint64_t chunk
       pos += 4;
       if (len > data.size() - pos) return at(record) + "runs past the chunk's end";
       if (part == 0) {
-        for (std::size_t f = pos; f < pos + len;) {
-          if (pos + len - f < 4) return at(record) + "has a cut-off header field";
-          const std::uint32_t field = le32(&data[f]);
-          if (field > pos + len - f - 4) return at(record) + "has a header field past its header";
-          f += 4 + field;
+        if (std::string why = checkHeaderFields(&data[pos], len); !why.empty()) {
+          return at(record) + why;
         }
       }
       pos += len;
@@ -151,6 +162,11 @@ std::string checkBagRecords(const std::string& path) {
       if (part == 0 || chunk) {
         buf.resize(len);
         if (!f.read(buf.data(), static_cast<std::streamsize>(len))) return "";
+      }
+      if (part == 0) {
+        if (std::string why = checkHeaderFields(header.data(), header.size()); !why.empty()) {
+          return "it is corrupt: the record at byte " + std::to_string(record) + " " + why;
+        }
       }
       if (chunk) {
         if (std::string why = decompressChunk(header, data, plain, record); !why.empty()) {
