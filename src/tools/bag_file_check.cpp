@@ -28,18 +28,28 @@ std::uint64_t le64(const char* p) {
 }
 
 // The value of header field `name` ("op", "compression", "size"), or "" when absent.
-std::string headerField(const std::vector<char>& header, const char* name) {
+std::string headerField(const char* header, std::size_t size, const char* name) {
   const std::size_t n = std::strlen(name);
-  for (std::size_t pos = 0; pos + 4 <= header.size();) {
-    const std::uint32_t len = le32(&header[pos]);
-    if (len > header.size() - pos - 4) return "";
-    const char* field = &header[pos + 4];
+  for (std::size_t pos = 0; pos + 4 <= size;) {
+    const std::uint32_t len = le32(header + pos);
+    if (len > size - pos - 4) return "";
+    const char* field = header + pos + 4;
     if (len > n && std::memcmp(field, name, n) == 0 && field[n] == '=') {
       return std::string(field + n + 1, len - n - 1);
     }
     pos += 4 + len;
   }
   return "";
+}
+
+std::string headerField(const std::vector<char>& header, const char* name) {
+  return headerField(header.data(), header.size(), name);
+}
+
+// A connection record (op 0x07) carries a second header as its data (topic, type, md5sum,
+// message definition), which rosbag parses the same way.
+bool isConnection(const char* header, std::size_t size) {
+  return headerField(header, size, "op") == std::string(1, '\x07');
 }
 
 // The bag header record's index_pos field (format 2.0: a header of len-prefixed
@@ -81,16 +91,18 @@ std::string checkChunkRecords(const std::vector<char>& data, std::uint64_t chunk
   };
   for (std::size_t pos = 0; pos < data.size();) {
     const std::size_t record = pos;
+    bool connection = false;
     for (int part = 0; part < 2; ++part) {
       if (data.size() - pos < 4) return at(record) + "is cut off";
       const std::uint32_t len = le32(&data[pos]);
       pos += 4;
       if (len > data.size() - pos) return at(record) + "runs past the chunk's end";
-      if (part == 0) {
+      if (part == 0 || connection) {
         if (std::string why = checkHeaderFields(&data[pos], len); !why.empty()) {
           return at(record) + why;
         }
       }
+      if (part == 0) connection = isConnection(&data[pos], len);
       pos += len;
     }
   }
@@ -159,12 +171,13 @@ std::string checkBagRecords(const std::string& path) {
       }
       std::vector<char>& buf = part == 0 ? header : data;
       const bool chunk = part == 1 && headerField(header, "op") == std::string(1, '\x05');
-      if (part == 0 || chunk) {
+      const bool connection = part == 1 && isConnection(header.data(), header.size());
+      if (part == 0 || chunk || connection) {
         buf.resize(len);
         if (!f.read(buf.data(), static_cast<std::streamsize>(len))) return "";
       }
-      if (part == 0) {
-        if (std::string why = checkHeaderFields(header.data(), header.size()); !why.empty()) {
+      if (part == 0 || connection) {
+        if (std::string why = checkHeaderFields(buf.data(), buf.size()); !why.empty()) {
           return "it is corrupt: the record at byte " + std::to_string(record) + " " + why;
         }
       }
