@@ -121,10 +121,12 @@ list(APPEND PDT_BENCH_TARGETS pdt_bench_peers)
 # check a bag's records before rosbag parses them.
 find_package(BZip2 REQUIRED)
 set(PDT_BAG_CHECK_LIBRARIES ${BZIP2_LIBRARIES})
+# The runner's bag input, also built into its gtests and its fuzz target.
+set(PDT_BAG_INPUT_SOURCES src/tools/bag_input.cpp src/tools/bag_file_check.cpp
+  src/tools/bag_message_bounds.cpp)
 
 # Offline runner: the core pipeline over a bag, synchronously, no master.
-add_executable(pdt_offline src/tools/offline_runner.cpp src/tools/bag_input.cpp
-  src/tools/bag_file_check.cpp
+add_executable(pdt_offline src/tools/offline_runner.cpp ${PDT_BAG_INPUT_SOURCES}
   src/tools/pipeline.cpp src/tools/progress.cpp src/tools/run_output.cpp)
 target_include_directories(pdt_offline SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
 target_link_libraries(pdt_offline pdt_ros pdt_core ${catkin_LIBRARIES} ${PDT_BAG_CHECK_LIBRARIES})
@@ -178,7 +180,7 @@ if(PDT_FUZZ)
   foreach(fuzz_name depth_segmentation detector tracker bag_input)
     set(fuzz_sources test/fuzz/fuzz_${fuzz_name}.cpp)
     if(fuzz_name STREQUAL "bag_input")
-      list(APPEND fuzz_sources src/tools/bag_input.cpp src/tools/bag_file_check.cpp)
+      list(APPEND fuzz_sources ${PDT_BAG_INPUT_SOURCES})
     endif()
     add_executable(pdt_fuzz_${fuzz_name} ${fuzz_sources})
     target_include_directories(pdt_fuzz_${fuzz_name} SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
@@ -219,7 +221,7 @@ if(CATKIN_ENABLE_TESTING)
     get_filename_component(test_name ${test_source} NAME_WE)
     set(extra_sources)
     if(test_name MATCHES "^test_bag_input")
-      set(extra_sources src/tools/bag_input.cpp src/tools/bag_file_check.cpp)
+      set(extra_sources ${PDT_BAG_INPUT_SOURCES})
     endif()
     catkin_add_gtest(pdt_${test_name} ${test_source} ${extra_sources})
     target_include_directories(pdt_${test_name} SYSTEM PRIVATE ${catkin_INCLUDE_DIRS}

@@ -66,6 +66,12 @@ head_shoulders:
   # With a floor known, the head's top at least this high, metres (default 1.0: a seated
   # adult's is 1.1-1.3 m; chair backrests and couch backs are lower).
   min_top_height: 1.0
+  # A blob whose legs are in view (not cut by the image bottom) also counts by its profile
+  # when HOG scored it above this margin, short of hog/hit_threshold: two independent cues,
+  # image appearance and depth shape, agreeing. A floor prior that is off (no floor in view)
+  # or an unusual pose costs HOG its margin, not the profile. 0.0 is the linear SVM's own
+  # decision boundary, not a fitted value; .nan = off (default .nan).
+  min_hog_margin_uncut: 0.0
 # Graph only (the runner pairs by its --pair-tolerance): pdt's own topics (depth_metric,
 # blobs_accepted, blobs_rejected) share the depth image's stamp and are paired exactly; the
 # driver's colour image is the one captured nearest in time, at most rgb_max_offset from

@@ -19,7 +19,7 @@ while [ $# -gt 0 ]; do
   case $1 in
     --config-dir) CONFIG_ARGS=(--config-dir "$2"); shift 2 ;;
     --variant) VARIANT=$2; shift 2 ;;
-    --out) OUT=$2; shift 2 ;;
+    --out) OUT=$(realpath -m "$2"); shift 2 ;;  # the scoring runs from scripts/
     --force) FORCE=(--force); shift ;;
     --readme) README=1; shift ;;
     -h|--help) sed -n 2,10p "$0"; exit 0 ;;

@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# The unverified-floor retry (person_detector.yaml: unverified_floor_retry/_margin) measured on
+# The unverified-floor retry (person_detector.yaml: unverified_floor_retry/_margin) and the
+# depth profile backed by a HOG margin (head_shoulders/min_hog_margin_uncut) measured on
 # the SYNTHETIC evaluation split with the floor fit off and the configured prior (1.10 m,
 # 10 deg) standing in for the random true mountings: the floor is then the prior alone, as
 # on a robot whose floor returns no depth. Prints detection precision/recall per setting.
@@ -14,15 +15,18 @@ bags=${PDT_EVAL_OUT:-$PDT_ROOT/out/eval}/bags
 work=$PDT_ROOT/out/unverified_floor
 rm -rf "$work" && mkdir -p "$work"
 ln -sfn "$PDT_ROOT/models" "$work/models"  # config's model_path is ../models
-settings=(off:false:0.5 margin0.5:true:0.5 margin0.25:true:0.25 margin0:true:0.0)
+# name:unverified_floor_retry:unverified_floor_margin:min_hog_margin_uncut
+settings=(off:false:0.5:.nan retry:true:0.5:.nan retry+profile:true:0.5:0.0
+  retry0+profile:true:0.0:0.0)
 for s in "${settings[@]}"; do
-  IFS=: read -r name retry margin <<<"$s"
+  IFS=: read -r name retry margin uncut <<<"$s"
   cfg=$work/config_$name
   cp -r "$PDT_ROOT/config" "$cfg"
   sed -i 's/^mounting_source: tf/mounting_source: params/' "$cfg/camera.yaml"
   sed -i 's/^  estimate: true/  estimate: false/' "$cfg/segmentation.yaml"
   sed -i "s/^unverified_floor_retry: .*/unverified_floor_retry: $retry/; \
-s/^unverified_floor_margin: .*/unverified_floor_margin: $margin/" "$cfg/person_detector.yaml"
+s/^unverified_floor_margin: .*/unverified_floor_margin: $margin/; \
+s/^  min_hog_margin_uncut: .*/  min_hog_margin_uncut: $uncut/" "$cfg/person_detector.yaml"
 done
 mapfile -t scenarios < <(python -c "
 import sys; sys.path.insert(0, '$PDT_ROOT/scripts')
@@ -49,10 +53,10 @@ python - "$work" "${settings[@]}" <<'PY'
 import json, sys
 work = sys.argv[1]
 print("SYNTHETIC eval split, floor fit off, prior 1.10 m / 10 deg (integrated detector)")
-print(f"{'setting':12s} {'frame P':>8s} {'frame R':>8s} {'FP':>5s} {'inst P':>7s} {'inst R':>7s}")
+print(f"{'setting':16s} {'frame P':>8s} {'frame R':>8s} {'FP':>5s} {'inst P':>7s} {'inst R':>7s}")
 for s in sys.argv[2:]:
     name = s.split(":")[0]
     d = json.load(open(f"{work}/report_{name}/summary.json"))["overall"]["integrated"]["detection"]
     f, i = d["frame_level"], d["instance_dist"]
-    print(f"{name:12s} {f['precision']:8.3f} {f['recall']:8.3f} {f['FP']:5d} {i['precision']:7.3f} {i['recall']:7.3f}")
+    print(f"{name:16s} {f['precision']:8.3f} {f['recall']:8.3f} {f['FP']:5d} {i['precision']:7.3f} {i['recall']:7.3f}")
 PY

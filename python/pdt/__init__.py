@@ -41,6 +41,10 @@ class Detections(list):
         self.T_base_camera = frame.T_base_camera
         self.n_blobs: int = frame.n_blobs
         self.n_accepted: int = frame.n_accepted
+        # Every blob (accepted first, then rejected with the filter's reason, HOG score on
+        # the accepted ones): what to look at when a person was missed. Their
+        # head_shoulders profile is measured with detect(..., explain=True), else None.
+        self.blobs: list = frame.blobs
         self.haar_requested: bool = frame.haar_requested
         self.frame: int = frame.frame
         self.stamp: float = frame.stamp
@@ -66,7 +70,7 @@ class PersonDetector:
         return self._impl.config_dir
 
     def detect(self, bgr, depth, camera: Camera | None = None, mounting="config",
-               stamp: float | None = None) -> Detections:
+               stamp: float | None = None, *, explain: bool = False) -> Detections:
         """Persons in one registered RGB-D frame.
 
         bgr: HxWx3 uint8 (BGR order). depth: HxW uint16 millimetres or float32 metres
@@ -74,8 +78,9 @@ class PersonDetector:
         image. mounting: "config" = camera.yaml's mounting (what pdt_offline uses on a bag
         without tf), a Mounting, or None for no prior (the floor from the depth image alone).
         stamp: seconds, increasing (None: 1/30 s after the previous frame); it paces the
-        floor tracker."""
-        return Detections(self._impl.detect(bgr, depth, camera, mounting, stamp))
+        floor tracker. explain: also measure each blob's head-and-shoulders profile
+        (Detections.blobs[i].head_shoulders; about 10 % more time per call)."""
+        return Detections(self._impl.detect(bgr, depth, camera, mounting, stamp, explain))
 
 
 class Tracker:

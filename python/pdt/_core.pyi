@@ -71,8 +71,23 @@ class Person:
     def blob(self) -> int: ...
     appearance: npt.NDArray[np.float32] | None
 
+class Blob:
+    bbox: tuple[int, int, int, int]
+    centroid: npt.NDArray[np.float64]
+    width: float
+    height: float
+    top_height: float
+    bottom_height: float
+    area: float
+    point_count: int
+    accepted: bool
+    rejection: str
+    hog_score: float
+    head_shoulders: dict[str, float | bool] | None
+
 class FrameResult:
     persons: list[Person]
+    blobs: list[Blob]
     timings: dict[str, float]
     floor: dict[str, object]
     T_base_camera: npt.NDArray[np.float32]
@@ -88,7 +103,7 @@ class _PersonDetector:
     def detect(self, bgr: npt.NDArray[np.uint8],
                depth: npt.NDArray[np.uint16] | npt.NDArray[np.float32],
                camera: Camera | None = None, mounting: Mounting | str | None = "config",
-               stamp: float | None = None) -> FrameResult: ...
+               stamp: float | None = None, explain: bool = False) -> FrameResult: ...
     def _detect_loop_ms(self, bgr: npt.NDArray[np.uint8],
                         depth: npt.NDArray[np.uint16] | npt.NDArray[np.float32],
                         camera: Camera, repeats: int) -> float: ...

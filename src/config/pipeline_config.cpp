@@ -224,6 +224,7 @@ PersonDetectorParams loadPersonDetectorParams(const ParamReader& r) {
   HeadShouldersParams& hs = p.head_shoulders;
   r.get("head_shoulders/enabled", hs.enabled);
   r.get("head_shoulders/max_depth", hs.max_depth);
+  r.get("head_shoulders/min_hog_margin_uncut", hs.min_hog_margin_uncut);
   r.get("head_shoulders/head_band", hs.head_band);
   r.get("head_shoulders/shoulder_begin", hs.shoulder_begin);
   r.get("head_shoulders/shoulder_end", hs.shoulder_end);

@@ -236,8 +236,25 @@ void PersonDetector::headShouldersLayer(const cv::Mat& depth, const CameraIntrin
       found.back().size = BodySize{b.width, NAN};
     }
   };
+  // The profile backed by a HOG margin short of the threshold, on a body whose legs are in
+  // view (min_hog_margin_uncut): a wrong floor prior or an unusual pose costs HOG its margin,
+  // not the depth profile.
+  HeadShouldersParams uncut = p;
+  uncut.require_cut_bottom = false;
+  const auto lookUncut = [&](const Blob& b, int index, double hog_score) {
+    if (!(hog_score > p.min_hog_margin_uncut)) return;  // NaN: off
+    const HeadShouldersResult hs = headShoulders(depth, k, out.floor, b, uncut);
+    if (!hs.person) return;
+    found.push_back(makeDetection(DetectorLayer::kHeadShoulders, hs.ratio, b.centroid, b.bbox,
+                                  index));
+    setBlobSize(found.back(), b);
+  };
   for (size_t i = 0; i < out.blobs.accepted.size(); ++i) {
-    if (!out.hog[i].person) look(out.blobs.accepted[i], static_cast<int>(i));
+    if (out.hog[i].person) continue;
+    const Blob& b = out.blobs.accepted[i];
+    const size_t before = found.size();
+    look(b, static_cast<int>(i));
+    if (found.size() == before) lookUncut(b, static_cast<int>(i), out.hog[i].score);
   }
   // A close upper body breaks the filter's whole-body limits (too short, top unknown).
   for (const RejectedBlob& r : out.blobs.rejected) {

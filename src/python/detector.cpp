@@ -3,15 +3,19 @@
 #include <pybind11/stl.h>
 
 #include <chrono>
+#include <cmath>
+#include <limits>
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include "arrays.h"
 #include "bindings.h"
 #include "pdt/config/pipeline_config.h"
+#include "pdt/core/blob_filter.h"
 #include "pdt/core/depth_image.h"
 #include "pdt/core/sensor_model.h"
 
@@ -31,8 +35,21 @@ const char* floorSourceName(FloorTrackSource s) {
   }
 }
 
+// One blob of the frame and what became of it: why a person was missed is usually visible
+// here (rejected by the filter, or accepted with a HOG score under the threshold).
+struct BlobInfo {
+  Blob blob;
+  bool accepted = false;
+  std::string rejection = "none";  // BlobRejection as text
+  double hog_score = std::nan("");  // accepted blobs only; -inf: no window fitted
+  // The profile measured on this blob whatever the layer's gates (bottom cut, depth), with
+  // detect(..., explain=True) only: it costs ~10 % of a call.
+  std::optional<HeadShouldersResult> head_shoulders;
+};
+
 // What one detect() call saw besides the persons (the runner's frames.csv row).
 struct FrameResult {
+  std::vector<BlobInfo> blobs;
   std::vector<PersonDetection> persons;
   DetectorTimings timings;
   double binding_ms = 0.0;  // the whole call in C++, conversions included
@@ -59,7 +76,7 @@ class Detector {
 
   FrameResult detect(const py::array& bgr, const py::array& depth,
                      const std::optional<Camera>& camera, const py::object& mounting,
-                     const std::optional<double>& stamp) {
+                     const std::optional<double>& stamp, bool explain) {
     const auto t0 = std::chrono::steady_clock::now();
     DepthEncoding encoding{};
     const cv::Mat bgr_view = bgrView(bgr);
@@ -93,6 +110,8 @@ class Detector {
                                             config_.depth_range.max_depth, FieldOfView{});
       out.n_blobs = static_cast<int>(r.blobs.accepted.size() + r.blobs.rejected.size());
       out.n_accepted = static_cast<int>(r.blobs.accepted.size());
+      out.blobs = blobInfos(r);
+      if (explain) measureProfiles(r.floor, depth_m_, k, out.blobs);
       out.haar_requested = r.haar_requested;
       out.frame = frame_++;
       out.stamp = t;
@@ -155,6 +174,28 @@ class Detector {
                           "the depth image alone) or 'config' (camera.yaml's mounting)");
   }
 
+  static std::vector<BlobInfo> blobInfos(const PersonDetectionResult& r) {
+    std::vector<BlobInfo> out;
+    out.reserve(r.blobs.accepted.size() + r.blobs.rejected.size());
+    for (size_t i = 0; i < r.blobs.accepted.size(); ++i) {
+      BlobInfo b{r.blobs.accepted[i], true, "none", std::nan(""), std::nullopt};
+      if (i < r.hog.size()) b.hog_score = r.hog[i].score;
+      out.push_back(b);
+    }
+    for (const RejectedBlob& rej : r.blobs.rejected) {
+      out.push_back(BlobInfo{rej.blob, false, toString(rej.reason), std::nan(""), std::nullopt});
+    }
+    return out;
+  }
+
+  void measureProfiles(const FloorEstimate& floor, const cv::Mat& depth,
+                       const CameraIntrinsics& k, std::vector<BlobInfo>& blobs) const {
+    HeadShouldersParams measure = config_.detector.head_shoulders;
+    measure.require_cut_bottom = false;
+    measure.max_depth = std::numeric_limits<float>::infinity();
+    for (BlobInfo& b : blobs) b.head_shoulders = headShoulders(depth, k, floor, b.blob, measure);
+  }
+
   PipelineConfig config_;
   std::unique_ptr<PersonDetector> detector_;
   std::optional<Eigen::Isometry3f> configured_;
@@ -191,8 +232,50 @@ py::dict floorDict(const FrameResult& r) {
 }  // namespace
 
 void bindDetector(py::module_& m) {
+  py::class_<BlobInfo>(m, "Blob")
+      .def_property_readonly("bbox", [](const BlobInfo& b) {
+        return py::make_tuple(b.blob.bbox.x, b.blob.bbox.y, b.blob.bbox.width,
+                              b.blob.bbox.height);
+      })
+      .def_property_readonly("centroid", [](const BlobInfo& b) {
+        return Eigen::Vector3d(b.blob.centroid.cast<double>());
+      })
+      .def_property_readonly("width", [](const BlobInfo& b) { return b.blob.width; })
+      .def_property_readonly("height", [](const BlobInfo& b) { return b.blob.height; })
+      .def_property_readonly("top_height", [](const BlobInfo& b) { return b.blob.top_height; })
+      .def_property_readonly("bottom_height",
+                             [](const BlobInfo& b) { return b.blob.bottom_height; })
+      .def_property_readonly("area", [](const BlobInfo& b) { return b.blob.area; })
+      .def_property_readonly("point_count", [](const BlobInfo& b) { return b.blob.point_count; })
+      .def_readonly("accepted", &BlobInfo::accepted)
+      .def_readonly("rejection", &BlobInfo::rejection)
+      .def_readonly("hog_score", &BlobInfo::hog_score)
+      .def_property_readonly("head_shoulders", [](const BlobInfo& b) -> py::object {
+        if (!b.head_shoulders) return py::none();
+        const HeadShouldersResult& h = *b.head_shoulders;
+        py::dict d;
+        d["person"] = h.person;
+        d["head_width"] = h.head_width;
+        d["shoulder_width"] = h.shoulder_width;
+        d["ratio"] = h.ratio;
+        d["head_offset"] = h.head_offset;
+        d["top_height"] = h.top_height;
+        return std::move(d);
+      })
+      .def("__repr__", [](const BlobInfo& b) {
+        std::ostringstream o;
+        o << "Blob(bbox=(" << b.blob.bbox.x << ", " << b.blob.bbox.y << ", " << b.blob.bbox.width
+          << ", " << b.blob.bbox.height << "), z=" << b.blob.centroid.z() << ", w=" << b.blob.width
+          << ", h=" << b.blob.height << ", top=" << b.blob.top_height << ", "
+          << (b.accepted ? "accepted, hog " + std::to_string(b.hog_score)
+                         : "rejected: " + b.rejection)
+          << ")";
+        return o.str();
+      });
+
   py::class_<FrameResult>(m, "FrameResult")
       .def_readonly("persons", &FrameResult::persons)
+      .def_readonly("blobs", &FrameResult::blobs)
       .def_property_readonly("timings", &timingsDict)
       .def_property_readonly("floor", &floorDict)
       .def_readonly("T_base_camera", &FrameResult::T_base_camera)
@@ -210,7 +293,7 @@ void bindDetector(py::module_& m) {
            py::arg("config_dir"), py::arg("haar_async") = false)
       .def("detect", &Detector::detect, py::arg("bgr"), py::arg("depth"),
            py::arg("camera") = py::none(), py::arg("mounting") = "config",
-           py::arg("stamp") = py::none())
+           py::arg("stamp") = py::none(), py::arg("explain") = false)
       .def("_detect_loop_ms", &Detector::detectLoopMs, py::arg("bgr"), py::arg("depth"),
            py::arg("camera"), py::arg("repeats"))
       .def_property_readonly("config_dir",

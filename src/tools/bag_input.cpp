@@ -17,6 +17,7 @@
 #include <utility>
 
 #include "bag_file_check.h"
+#include "bag_message_bounds.h"
 #include "pdt/core/depth_image.h"
 #include "pdt/ros/decompress.h"
 #include "pdt/ros/ros_conversions.h"
@@ -450,7 +451,7 @@ void BagInput::selectAndPair(const BagInputOptions& options) {
         t.type = kImage;
         t.compressed = true;
         compressed_topics_.insert(name);
-        if (auto c = m.instantiate<sensor_msgs::CompressedImage>()) {
+        if (auto c = instantiateChecked<sensor_msgs::CompressedImage>(m)) {
           t.frame_id = c->header.frame_id;
           try {
             const sensor_msgs::ImagePtr img = decompress(*c);
@@ -469,7 +470,7 @@ void BagInput::selectAndPair(const BagInputOptions& options) {
           t.height = h->height;
         }
       } else if (type == kCameraInfo) {
-        if (auto ci = m.instantiate<sensor_msgs::CameraInfo>()) {
+        if (auto ci = instantiateChecked<sensor_msgs::CameraInfo>(m)) {
           t.frame_id = ci->header.frame_id;
           t.width = ci->width;
           t.height = ci->height;
@@ -511,12 +512,12 @@ void BagInput::selectAndPair(const BagInputOptions& options) {
       last_read = m.getTime();
       if (m.getTopic() == topics_.camera_info) {
         ++counts_.camera_info;
-        if (!first_info_) first_info_ = m.instantiate<sensor_msgs::CameraInfo>();
+        if (!first_info_) first_info_ = instantiateChecked<sensor_msgs::CameraInfo>(m);
         continue;
       }
       double stamp = std::numeric_limits<double>::quiet_NaN();
       if (compressed_topics_.count(m.getTopic())) {
-        if (const auto c = m.instantiate<sensor_msgs::CompressedImage>()) {
+        if (const auto c = instantiateChecked<sensor_msgs::CompressedImage>(m)) {
           stamp = c->header.stamp.toSec();
         }
       } else if (const auto h = m.instantiate<bag_peek::ImageHead>()) {
@@ -603,7 +604,7 @@ void BagInput::loadStaticTransforms() {
     for (const rosbag::MessageInstance& m :
          rosbag::View(bag_, rosbag::TopicQuery(topics_.tf_static))) {
       last_read = m.getTime();
-      const auto tf = m.instantiate<tf2_msgs::TFMessage>();
+      const auto tf = instantiateChecked<tf2_msgs::TFMessage>(m);
       if (!tf) continue;
       for (const geometry_msgs::TransformStamped& t : tf->transforms) {
         if (tf_.setTransform(t, "bag", true)) ++counts_.static_transforms;
@@ -683,7 +684,7 @@ void BagInput::forEachFrame(
     for (const rosbag::MessageInstance& m : rosbag::View(bag_, rosbag::TopicQuery(query))) {
       last_read = m.getTime();
       if (m.getTopic() == topics_.camera_info) {
-        if (auto ci = m.instantiate<sensor_msgs::CameraInfo>()) info = ci;
+        if (auto ci = instantiateChecked<sensor_msgs::CameraInfo>(m)) info = ci;
         continue;
       }
       const bool is_depth = m.getTopic() == topics_.depth;
@@ -693,7 +694,7 @@ void BagInput::forEachFrame(
       sensor_msgs::ImageConstPtr img;
       if (compressed_topics_.count(m.getTopic())) {
         // A frame that does not decode is counted, and its partner waits out as late.
-        if (const auto c = m.instantiate<sensor_msgs::CompressedImage>()) {
+        if (const auto c = instantiateChecked<sensor_msgs::CompressedImage>(m)) {
           try {
             img = decompress(*c);
           } catch (const std::exception&) {
@@ -701,7 +702,7 @@ void BagInput::forEachFrame(
           }
         }
       } else {
-        img = m.instantiate<sensor_msgs::Image>();
+        img = instantiateChecked<sensor_msgs::Image>(m);
       }
       if (img) (is_depth ? depth_got : rgb_got)[index[k]] = img;
       if (!emit(false)) return;

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <atomic>
 #include <cstdio>
 #include <future>
@@ -35,6 +36,19 @@ pdt::PersonDetectorParams withModel(pdt::HogModel model) {
   pdt::PersonDetectorParams p = shippedParams();
   p.hog.model = model;
   return p;
+}
+
+// Detections within 0.3 m of one of the five people; any other is a failure.
+int peopleFound(const pdt::PersonDetectionResult& res) {
+  int matched = 0;
+  for (const auto& d : res.persons) {
+    const bool near_truth = std::any_of(kFivePeople.begin(), kFivePeople.end(), [&](auto& t) {
+      return (d.position_camera - t).norm() <= 0.3f;
+    });
+    EXPECT_TRUE(near_truth) << "false positive at " << d.position_camera.transpose();
+    matched += near_truth;
+  }
+  return matched;
 }
 
 class RealFrames : public ::testing::Test {
@@ -120,20 +134,36 @@ TEST_F(RealFrames, UnverifiedPriorFloorRetriedWithoutTheFloor) {
     pdt::PersonDetector det(p);
     const auto res = run(det);
     EXPECT_EQ(res.floor.source, pdt::FloorSource::kMounting);
-    int matched = 0;
-    for (const auto& d : res.persons) {
-      const bool near_truth = std::any_of(kFivePeople.begin(), kFivePeople.end(), [&](auto& t) {
-        return (d.position_camera - t).norm() <= 0.3f;
-      });
-      EXPECT_TRUE(near_truth) << "false positive at " << d.position_camera.transpose();
-      matched += near_truth;
-    }
-    return matched;
+    return peopleFound(res);
   };
   const int without = hogHits(false), with = hogHits(true);
   std::printf("HOG people under the wrong, unverified prior: %d without the retry, %d with\n",
               without, with);
   EXPECT_GT(with, without);
+}
+
+// The same wrong, unverified prior with HOG's second window off: HOG margins fall short of
+// the threshold. The depth head-and-shoulders profile, backed by a positive HOG margin
+// (min_hog_margin_uncut, shipped 0.0), must recover people whose legs are in view, and
+// nobody else.
+TEST_F(RealFrames, ProfileBackedByHogMarginUnderAWrongPrior) {
+  if (!load("five_people.pcd")) PDT_REQUIRE_SHARED_DATA("five_people.pcd not found");
+  const auto people = [&](float min_margin) {
+    pdt::PersonDetectorParams p = shippedParams();
+    p.segmentation.floor.estimate = false;
+    p.use_haar = false;
+    p.unverified_floor_retry = false;
+    p.head_shoulders.min_hog_margin_uncut = min_margin;
+    pdt::PersonDetector det(p);
+    const auto res = run(det);
+    return peopleFound(res);
+  };
+  ASSERT_FALSE(std::isnan(shippedParams().head_shoulders.min_hog_margin_uncut));
+  const int hog_only = people(std::nanf(""));
+  const int with_profile = people(shippedParams().head_shoulders.min_hog_margin_uncut);
+  std::printf("people under the wrong prior: %d by HOG alone, %d with the profile\n", hog_only,
+              with_profile);
+  EXPECT_GT(with_profile, hog_only);
 }
 
 TEST_F(RealFrames, GroundPointsOnTheFloorAndCovariancesSet) {

@@ -170,6 +170,36 @@ def test_frame_information(five_people):
     assert p.extent == "full_body" and 1.4 < p.height < 2.0
 
 
+def test_blobs_say_what_became_of_each(five_people):
+    det = pdt.PersonDetector.from_config()
+    plain = det.detect(five_people.bgr, five_people.depth_m, camera_of(five_people), stamp=1.0)
+    assert all(b.head_shoulders is None for b in plain.blobs)
+    r = det.detect(five_people.bgr, five_people.depth_m, camera_of(five_people), stamp=2.0,
+                   explain=True)
+    assert len(r.blobs) == r.n_blobs
+    accepted = [b for b in r.blobs if b.accepted]
+    assert len(accepted) == r.n_accepted
+    assert all(b.rejection == "none" and math.isfinite(b.hog_score) for b in accepted)
+    rejected = [b for b in r.blobs if not b.accepted]
+    assert rejected and all(b.rejection != "none" and math.isnan(b.hog_score) for b in rejected)
+    # Every person HOG found is an accepted blob scoring above the shipped threshold, and the
+    # five standing people all show a head-and-shoulders profile in depth.
+    for p in r:
+        assert p.layer == "hog" and accepted[p.blob].hog_score > 0.6
+        assert accepted[p.blob].head_shoulders["person"]
+        assert tuple(p.bbox) == accepted[p.blob].bbox
+
+
+def test_explain_draws_every_blob(tmp_path):
+    r = subprocess.run([str(REPO / ".venv" / "bin" / "python"), "-m", "pdt_real.explain",
+                        "--only", "five_people", "no_people_desk", "--out", str(tmp_path)],
+                       cwd=REPO / "scripts", capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0, r.stderr
+    assert "five_people: 5 GT, 5 detected" in r.stdout
+    assert "no_people_desk: 0 GT, 0 detected" in r.stdout
+    assert (tmp_path / "five_people.png").stat().st_size > 50_000
+
+
 def test_arrays_are_read_in_place(five_people):
     bgr = five_people.bgr
     assert pdt._core._bgr_view_address(bgr) == bgr.ctypes.data

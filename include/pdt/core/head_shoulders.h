@@ -11,6 +11,8 @@
 // the image classifiers are the ones to catch it.
 #pragma once
 
+#include <cmath>
+
 #include <opencv2/core.hpp>
 
 #include "pdt/core/blob.h"
@@ -39,6 +41,12 @@ struct HeadShouldersParams {
   // The blob must reach the image's bottom edge (the lower body out of view) and its top
   // must not touch the top edge (the head in view) (default true).
   bool require_cut_bottom = true;
+  // A blob whose legs are in view, so that HOG had the whole body to look at, counts by its
+  // profile only when HOG's margin for it is above this too: two independent cues (image
+  // appearance, depth shape), each short of its own bar, agreeing. Margin 0 is the linear
+  // SVM's own decision boundary. NaN = never (default NaN: the profile alone, cut bodies
+  // only).
+  float min_hog_margin_uncut = std::nanf("");
 };
 
 struct HeadShouldersResult {
