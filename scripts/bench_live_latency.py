@@ -12,6 +12,7 @@ Needs the built workspace (scripts/setup.sh). Starts its own master on --port.
 """
 
 import argparse
+import contextlib
 import json
 import os
 import signal
@@ -85,6 +86,38 @@ def manager_pid(timeout=30.0):
     sys.exit("bench_live_latency: the nodelet manager did not start")
 
 
+@contextlib.contextmanager
+def live_graph(port, node_name, topics, launch_args=()):
+    """roslaunch pdt.launch on its own master at `port`, wait until /pdt/tracks is advertised,
+    yield (manager pid, input publishers by depth/rgb/info/odom); SIGINT to the launch after."""
+    env = dict(os.environ, ROS_MASTER_URI=f"http://127.0.0.1:{port}",
+               ROS_IP=os.environ.get("ROS_IP", "127.0.0.1"))
+    os.environ.update(env)
+    launch = subprocess.Popen(["roslaunch", "-p", str(port), "pdt", "pdt.launch", *launch_args],
+                              env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                              start_new_session=True)
+    try:
+        import rospy
+        from nav_msgs.msg import Odometry
+        from sensor_msgs.msg import CameraInfo, Image
+
+        time.sleep(2.0)
+        rospy.init_node(node_name, disable_signals=True)
+        pid = manager_pid()
+        deadline = time.time() + 60
+        while "/pdt/tracks" not in dict(rospy.get_published_topics()):
+            if time.time() > deadline:
+                sys.exit(f"{node_name}: the graph never advertised /pdt/tracks")
+            time.sleep(0.2)
+        yield pid, {"depth": rospy.Publisher(topics["depth"], Image, queue_size=5),
+                    "rgb": rospy.Publisher(topics["rgb"], Image, queue_size=5),
+                    "info": rospy.Publisher(topics["info"], CameraInfo, queue_size=5),
+                    "odom": rospy.Publisher(topics["odom"], Odometry, queue_size=20)}
+    finally:
+        os.killpg(launch.pid, signal.SIGINT)
+        launch.wait(timeout=30)
+
+
 def stats(ms):
     if not ms:
         return {"median": float("nan"), "p90": float("nan"), "max": float("nan"), "n": 0}
@@ -130,32 +163,13 @@ def run_rate(rospy, pubs, frames, rate, received, lock, pid):
 def main():
     args = parse_args()
     frames, topics = load_frames(args.bag, args.frames)
-    env = dict(os.environ, ROS_MASTER_URI=f"http://127.0.0.1:{args.port}",
-               ROS_IP=os.environ.get("ROS_IP", "127.0.0.1"))
-    os.environ.update(env)
     prefix = f"taskset -c {args.core}" if args.core >= 0 else ""
-    launch = subprocess.Popen(["roslaunch", "-p", str(args.port), "pdt", "pdt.launch",
-                               f"manager_prefix:={prefix}"], env=env,
-                              stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
-                              start_new_session=True)
-    try:
+    with live_graph(args.port, "bench_live_latency", topics,
+                    [f"manager_prefix:={prefix}"]) as (pid, pubs):
         import rospy
-        from nav_msgs.msg import Odometry
         from pdt.msg import DetectedPersonArray, TrackedPersonArray
-        from sensor_msgs.msg import CameraInfo, Image
+        from sensor_msgs.msg import Image
 
-        time.sleep(2.0)
-        rospy.init_node("bench_live_latency", disable_signals=True)
-        pid = manager_pid()
-        deadline = time.time() + 60
-        while "/pdt/tracks" not in dict(rospy.get_published_topics()):
-            if time.time() > deadline:
-                sys.exit("bench_live_latency: the graph never advertised /pdt/tracks")
-            time.sleep(0.2)
-        pubs = {"depth": rospy.Publisher(topics["depth"], Image, queue_size=5),
-                "rgb": rospy.Publisher(topics["rgb"], Image, queue_size=5),
-                "info": rospy.Publisher(topics["info"], CameraInfo, queue_size=5),
-                "odom": rospy.Publisher(topics["odom"], Odometry, queue_size=20)}
         lock = threading.Lock()
         received = {"detections": {}, "tracks": {}}
         if args.peer:
@@ -179,9 +193,6 @@ def main():
             rospy.Subscriber("/pdt/tracks", TrackedPersonArray, keep("tracks"), queue_size=10)
         time.sleep(2.0)  # subscriptions settle
         rows = [run_rate(rospy, pubs, frames, r, received, lock, pid) for r in args.rates]
-    finally:
-        os.killpg(launch.pid, signal.SIGINT)
-        launch.wait(timeout=30)
 
     core = f"core {args.core}" if args.core >= 0 else "unpinned"
     print(f"\nLive graph latency, {Path(args.bag).name}, {args.frames} frames per rate, "

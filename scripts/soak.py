@@ -14,9 +14,6 @@ minute 5 to the end (target < 5 %), and writes out/soak/soak.{json,md,png}.
 
 import argparse
 import json
-import os
-import signal
-import subprocess
 import sys
 import threading
 import time
@@ -27,7 +24,7 @@ import numpy as np
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
 sys.path.insert(0, str(HERE))
-from bench_live_latency import load_frames, manager_pid  # noqa: E402
+from bench_live_latency import live_graph, load_frames, manager_pid  # noqa: E402
 
 RATE = 15.0  # simulated frames per second
 
@@ -98,32 +95,11 @@ def plot(rows, path, title):
 def main():
     a = parse_args()
     frames, topics = load_frames(a.bag, a.loop_frames)
-    env = dict(os.environ, ROS_MASTER_URI=f"http://127.0.0.1:{a.port}",
-               ROS_IP=os.environ.get("ROS_IP", "127.0.0.1"))
-    os.environ.update(env)
-    launch = subprocess.Popen(["roslaunch", "-p", str(a.port), "pdt", "pdt.launch"], env=env,
-                              stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
-                              start_new_session=True)
     sent, received, ids_by_stamp, rss = {}, {}, {}, []
     lock = threading.Lock()
-    try:
+    with live_graph(a.port, "pdt_soak", topics) as (pid, pubs):
         import rospy
-        from nav_msgs.msg import Odometry
         from pdt.msg import TrackedPersonArray
-        from sensor_msgs.msg import CameraInfo, Image
-
-        time.sleep(2.0)
-        rospy.init_node("pdt_soak", disable_signals=True)
-        pid = manager_pid()
-        deadline = time.time() + 60
-        while "/pdt/tracks" not in dict(rospy.get_published_topics()):
-            if time.time() > deadline:
-                sys.exit("soak: the graph never advertised /pdt/tracks")
-            time.sleep(0.2)
-        pubs = {"depth": rospy.Publisher(topics["depth"], Image, queue_size=5),
-                "rgb": rospy.Publisher(topics["rgb"], Image, queue_size=5),
-                "info": rospy.Publisher(topics["info"], CameraInfo, queue_size=5),
-                "odom": rospy.Publisher(topics["odom"], Odometry, queue_size=20)}
 
         def on_tracks(msg):
             t = time.time()
@@ -158,9 +134,6 @@ def main():
             time.sleep(max(0.0, wall0 + (i + 1) / (RATE * a.speed) - time.time()))
         time.sleep(2.0)
         pid_end = manager_pid()
-    finally:
-        os.killpg(launch.pid, signal.SIGINT)
-        launch.wait(timeout=30)
 
     with lock:
         rows = minute_rows(sent, received, ids_by_stamp, rss)

@@ -6,6 +6,15 @@
 
 namespace pdt {
 
+const char* floorSourceName(FloorTrackSource s) {
+  switch (s) {
+    case FloorTrackSource::kPrior: return "prior";
+    case FloorTrackSource::kFitted: return "fitted";
+    case FloorTrackSource::kHeld: return "held";
+    default: return "none";
+  }
+}
+
 namespace {
 
 constexpr float kDegToRad = 3.14159265f / 180.0f;

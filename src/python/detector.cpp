@@ -26,15 +26,6 @@ namespace python {
 
 namespace {
 
-const char* floorSourceName(FloorTrackSource s) {
-  switch (s) {
-    case FloorTrackSource::kPrior: return "prior";
-    case FloorTrackSource::kFitted: return "fitted";
-    case FloorTrackSource::kHeld: return "held";
-    default: return "none";
-  }
-}
-
 // One blob of the frame and what became of it: why a person was missed is usually visible
 // here (rejected by the filter, or accepted with a HOG score under the threshold).
 struct BlobInfo {

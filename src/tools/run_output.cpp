@@ -57,15 +57,6 @@ const char* stateName(TrackState state) {
   }
 }
 
-const char* floorSourceName(FloorTrackSource s) {
-  switch (s) {
-    case FloorTrackSource::kPrior: return "prior";
-    case FloorTrackSource::kFitted: return "fitted";
-    case FloorTrackSource::kHeld: return "held";
-    default: return "none";
-  }
-}
-
 RunWriter::RunWriter(const std::string& dir) : dir_(dir) {
   makeDirs(dir_);
   frames_ = open(dir_ + "/frames.csv",

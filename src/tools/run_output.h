@@ -64,6 +64,5 @@ std::string jsonObject(const std::vector<std::pair<std::string, std::string>>& f
 // DetectedPerson::DETECTOR_* -> hog | haar | depth | head_shoulders
 const char* layerName(std::uint8_t detector);
 const char* stateName(TrackState state);       // tentative | confirmed | coasting
-const char* floorSourceName(FloorTrackSource s);  // none | prior | fitted | held
 
 }  // namespace pdt

@@ -36,24 +36,18 @@ inline const PipelineConfig& shippedConfig() {
     }                                                                               \
   } while (0)
 
-// Any float the bytes spell, NaN, inf and denormals included.
-inline float anyFloat(FuzzedDataProvider& in) {
-  float v;
+// Any value of T the bytes spell (float, double: NaN, inf and denormals included).
+template <class T>
+inline T anyValue(FuzzedDataProvider& in) {
+  T v;
   const auto b = in.ConsumeBytes<uint8_t>(sizeof v);
   unsigned char raw[sizeof v] = {};
   for (size_t i = 0; i < b.size(); ++i) raw[i] = b[i];
   std::memcpy(&v, raw, sizeof v);
   return v;
 }
-
-inline double anyDouble(FuzzedDataProvider& in) {
-  double v;
-  const auto b = in.ConsumeBytes<uint8_t>(sizeof v);
-  unsigned char raw[sizeof v] = {};
-  for (size_t i = 0; i < b.size(); ++i) raw[i] = b[i];
-  std::memcpy(&v, raw, sizeof v);
-  return v;
-}
+inline float anyFloat(FuzzedDataProvider& in) { return anyValue<float>(in); }
+inline double anyDouble(FuzzedDataProvider& in) { return anyValue<double>(in); }
 
 // Intrinsics as the callers validate them (intrinsicsFromCameraInfo, pdt.Camera): finite
 // focal lengths > 0, finite principal point; anything in those ranges.

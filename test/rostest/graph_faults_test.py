@@ -11,12 +11,8 @@ then the manager is killed (SIGKILL) and the whole sequence is published again o
 respawned graph advertises its outputs.
 """
 
-import glob
 import os
 import signal
-import subprocess
-import sys
-import tempfile
 import threading
 import time
 import unittest
@@ -27,9 +23,9 @@ import rosgraph
 import rospy
 import rostest
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
+from graph_play import generate_bag
 from pdt.msg import DetectedPersonArray, TrackedPersonArray
 
-SCRIPTS = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "scripts")
 NO_CAMERA_UNTIL = 5.0
 ODOM_1HZ_UNTIL = 10.0
 NO_ODOM_UNTIL = 14.0
@@ -51,12 +47,7 @@ class GraphFaultsTest(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
         rospy.init_node("graph_faults_test")
-        tmp = tempfile.mkdtemp(prefix="pdt_graph_faults_")
-        subprocess.run([sys.executable, os.path.join(SCRIPTS, "pdt_generate"),
-                        rospy.get_param("~scenario"), "--split", "eval", "--quiet",
-                        "--duration", str(rospy.get_param("~duration")), "--out", tmp],
-                       check=True, stdout=subprocess.DEVNULL)
-        cls.bag = glob.glob(os.path.join(tmp, "*.bag"))[0]
+        cls.bag = generate_bag("pdt_graph_faults_")
         cls.lock = threading.Lock()
         cls.passes = [dict(dets={}, tracks={}), dict(dets={}, tracks={})]
         cls.current = 0

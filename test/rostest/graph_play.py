@@ -1,9 +1,27 @@
-"""Shared by the rostests: play a bag into the nodelet graph once the graph is up."""
+"""Shared by the rostests: generate a sequence, play a bag into the nodelet graph once the
+graph is up."""
 
+import glob
+import os
 import subprocess
+import sys
+import tempfile
 import time
 
 import rospy
+
+SCRIPTS = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "scripts")
+
+
+def generate_bag(prefix: str) -> str:
+    """The test's ~scenario (eval split, ~duration seconds) generated into a fresh temporary
+    folder; returns the bag's path."""
+    tmp = tempfile.mkdtemp(prefix=prefix)
+    subprocess.run([sys.executable, os.path.join(SCRIPTS, "pdt_generate"),
+                    rospy.get_param("~scenario"), "--split", "eval", "--quiet",
+                    "--duration", str(rospy.get_param("~duration")), "--out", tmp],
+                   check=True, stdout=subprocess.DEVNULL)
+    return glob.glob(os.path.join(tmp, "*.bag"))[0]
 
 
 def play_into_graph(bag: str, rate: float, timeout: float = 60.0) -> None:

@@ -8,12 +8,7 @@ over from the first stamp. Every depth frame must give detections on the ground-
 people and tracks, in both passes, and the tracker must say it reset.
 """
 
-import glob
-import os
 import random
-import subprocess
-import sys
-import tempfile
 import threading
 import time
 import unittest
@@ -22,10 +17,10 @@ import rosbag
 import rospy
 import rostest
 from diagnostic_msgs.msg import DiagnosticArray
+from graph_play import generate_bag
 from pdt.msg import DetectedPersonArray, TrackedPersonArray
 from pipeline_test import score_detections
 
-SCRIPTS = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "scripts")
 NO_INFO_FRAMES = 30
 NO_TF_FRAMES = 45
 
@@ -34,12 +29,7 @@ class RealDriverTest(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
         rospy.init_node("real_driver_test")
-        tmp = tempfile.mkdtemp(prefix="pdt_real_driver_")
-        subprocess.run([sys.executable, os.path.join(SCRIPTS, "pdt_generate"),
-                        rospy.get_param("~scenario"), "--split", "eval", "--quiet",
-                        "--duration", str(rospy.get_param("~duration")), "--out", tmp],
-                       check=True, stdout=subprocess.DEVNULL)
-        bag = glob.glob(os.path.join(tmp, "*.bag"))[0]
+        bag = generate_bag("pdt_real_driver_")
         cls.lock = threading.Lock()
         cls.dets = [{}, {}]
         cls.tracks = [{}, {}]

@@ -65,6 +65,9 @@ enum class FloorTrackSource {
   kHeld,    // no fit this frame: the last fused estimate, within hold_time
 };
 
+// none | prior | fitted | held (frames.csv, diagnostics, the Python API).
+const char* floorSourceName(FloorTrackSource s);
+
 struct FloorTrackStatus {
   FloorTrackSource source = FloorTrackSource::kNone;
   FloorPose pose;                       // the estimate in use
