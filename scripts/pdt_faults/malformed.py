@@ -195,6 +195,27 @@ def compressed(good: Path, dst: Path) -> None:
     _compressed_copy(good, dst)
 
 
+def array_past_record(good: Path, dst: Path) -> None:
+    """One camera_info whose D array claims 2^31 elements (a flipped length byte): rosbag
+    alone would allocate 16 GB for it. The record structure is sound, so only that message
+    is lost (uncompressed chunks, to reach the serialized message)."""
+    tp = _topics()
+
+    def edit(topic, m, t):
+        if topic == tp.depth_info:
+            m.distortion_model, m.D = "pdt_probe", [0.0] * 5  # a marker to find it by
+        return [(topic, m, t)]
+
+    _rewrite(good, dst, edit)
+    data = bytearray(dst.read_bytes())
+    field = b"\x09\x00\x00\x00pdt_probe\x05\x00\x00\x00"
+    at = data.find(field, len(data) // 2)
+    if at < 0:
+        raise RuntimeError("array_past_record: no camera_info D field found")
+    data[at + 13:at + 17] = (0x7FFFFFFF).to_bytes(4, "little")
+    dst.write_bytes(bytes(data))
+
+
 CASES: dict[str, Callable[[Path, Path], None]] = {
     "truncated": truncated,
     "unindexed (reindex repairs)": unindexed,
@@ -210,6 +231,7 @@ CASES: dict[str, Callable[[Path, Path], None]] = {
     "depth all 0": depth_value(0),
     "depth all NaN": depth_value(math.nan),
     "stamps out of order": out_of_order,
+    "camera_info array past its record": array_past_record,
 }
 
 

@@ -282,6 +282,40 @@ std::string withOthers(std::string how, const std::string& others) {
   return others.empty() ? how : how + "; also: " + others;
 }
 
+// The encoding, frame and size of a topic, from its first message.
+void surveyMessage(const rosbag::MessageInstance& m, const std::string& type, BagTopicInfo& t,
+                   std::set<std::string>& compressed_topics) {
+  if (type == kCompressedImage) {
+    t.type = kImage;
+    t.compressed = true;
+    compressed_topics.insert(t.name);
+    if (auto c = instantiateChecked<sensor_msgs::CompressedImage>(m)) {
+      t.frame_id = c->header.frame_id;
+      try {
+        const sensor_msgs::ImagePtr img = decompress(*c);
+        t.encoding = img->encoding;
+        t.width = img->width;
+        t.height = img->height;
+      } catch (const std::exception& e) {
+        t.encoding = "(does not decode: " + std::string(e.what()) + ")";
+      }
+    }
+  } else if (type == kImage) {
+    if (auto h = m.instantiate<bag_peek::ImageHead>()) {
+      t.encoding = h->encoding;
+      t.frame_id = h->header.frame_id;
+      t.width = h->width;
+      t.height = h->height;
+    }
+  } else if (type == kCameraInfo) {
+    if (auto ci = instantiateChecked<sensor_msgs::CameraInfo>(m)) {
+      t.frame_id = ci->header.frame_id;
+      t.width = ci->width;
+      t.height = ci->height;
+    }
+  }
+}
+
 }  // namespace
 
 TopicSelection selectTopics(const std::vector<BagTopicInfo>& ts, const BagTopics& wanted,
@@ -404,6 +438,18 @@ TopicSelection selectTopics(const std::vector<BagTopicInfo>& ts, const BagTopics
 
 // ---- BagInput --------------------------------------------------------------------------------
 
+template <class T>
+boost::shared_ptr<T> BagInput::readCounted(const rosbag::MessageInstance& m) {
+  try {
+    return instantiateChecked<T>(m);
+  } catch (const CorruptMessage& e) {
+    if (counts_.corrupt_messages[m.getTopic()]++ == 0 && counts_.first_corrupt.empty()) {
+      counts_.first_corrupt = e.what();
+    }
+    return nullptr;
+  }
+}
+
 BagInput::BagInput(const std::string& path, const BagTopics& topics, double pair_tolerance)
     : BagInput(path, [&] {
         BagInputOptions o;
@@ -447,34 +493,10 @@ void BagInput::selectAndPair(const BagInputOptions& options) {
     rosbag::View view(bag_, rosbag::TopicQuery(name));
     t.messages = view.size();
     for (const rosbag::MessageInstance& m : view) {
-      if (type == kCompressedImage) {
-        t.type = kImage;
-        t.compressed = true;
-        compressed_topics_.insert(name);
-        if (auto c = instantiateChecked<sensor_msgs::CompressedImage>(m)) {
-          t.frame_id = c->header.frame_id;
-          try {
-            const sensor_msgs::ImagePtr img = decompress(*c);
-            t.encoding = img->encoding;
-            t.width = img->width;
-            t.height = img->height;
-          } catch (const std::exception& e) {
-            t.encoding = "(does not decode: " + std::string(e.what()) + ")";
-          }
-        }
-      } else if (type == kImage) {
-        if (auto h = m.instantiate<bag_peek::ImageHead>()) {
-          t.encoding = h->encoding;
-          t.frame_id = h->header.frame_id;
-          t.width = h->width;
-          t.height = h->height;
-        }
-      } else if (type == kCameraInfo) {
-        if (auto ci = instantiateChecked<sensor_msgs::CameraInfo>(m)) {
-          t.frame_id = ci->header.frame_id;
-          t.width = ci->width;
-          t.height = ci->height;
-        }
+      try {
+        surveyMessage(m, type, t, compressed_topics_);
+      } catch (const CorruptMessage&) {
+        // counted when the frames are read
       }
       break;
     }
@@ -512,7 +534,11 @@ void BagInput::selectAndPair(const BagInputOptions& options) {
       last_read = m.getTime();
       if (m.getTopic() == topics_.camera_info) {
         ++counts_.camera_info;
-        if (!first_info_) first_info_ = instantiateChecked<sensor_msgs::CameraInfo>(m);
+        try {
+          if (!first_info_) first_info_ = instantiateChecked<sensor_msgs::CameraInfo>(m);
+        } catch (const CorruptMessage&) {
+          // counted when forEachFrame reads it
+        }
         continue;
       }
       double stamp = std::numeric_limits<double>::quiet_NaN();
@@ -604,7 +630,7 @@ void BagInput::loadStaticTransforms() {
     for (const rosbag::MessageInstance& m :
          rosbag::View(bag_, rosbag::TopicQuery(topics_.tf_static))) {
       last_read = m.getTime();
-      const auto tf = instantiateChecked<tf2_msgs::TFMessage>(m);
+      const auto tf = readCounted<tf2_msgs::TFMessage>(m);
       if (!tf) continue;
       for (const geometry_msgs::TransformStamped& t : tf->transforms) {
         if (tf_.setTransform(t, "bag", true)) ++counts_.static_transforms;
@@ -684,7 +710,7 @@ void BagInput::forEachFrame(
     for (const rosbag::MessageInstance& m : rosbag::View(bag_, rosbag::TopicQuery(query))) {
       last_read = m.getTime();
       if (m.getTopic() == topics_.camera_info) {
-        if (auto ci = instantiateChecked<sensor_msgs::CameraInfo>(m)) info = ci;
+        if (auto ci = readCounted<sensor_msgs::CameraInfo>(m)) info = ci;
         continue;
       }
       const bool is_depth = m.getTopic() == topics_.depth;
@@ -694,7 +720,7 @@ void BagInput::forEachFrame(
       sensor_msgs::ImageConstPtr img;
       if (compressed_topics_.count(m.getTopic())) {
         // A frame that does not decode is counted, and its partner waits out as late.
-        if (const auto c = instantiateChecked<sensor_msgs::CompressedImage>(m)) {
+        if (const auto c = readCounted<sensor_msgs::CompressedImage>(m)) {
           try {
             img = decompress(*c);
           } catch (const std::exception&) {
@@ -702,7 +728,7 @@ void BagInput::forEachFrame(
           }
         }
       } else {
-        img = instantiateChecked<sensor_msgs::Image>(m);
+        img = readCounted<sensor_msgs::Image>(m);
       }
       if (img) (is_depth ? depth_got : rgb_got)[index[k]] = img;
       if (!emit(false)) return;

@@ -10,6 +10,7 @@
 #pragma once
 
 #include <rosbag/bag.h>
+#include <rosbag/message_instance.h>
 #include <sensor_msgs/CameraInfo.h>
 #include <sensor_msgs/Image.h>
 #include <tf2/buffer_core.h>
@@ -131,6 +132,11 @@ struct InputCounts {
   std::size_t static_transforms = 0;
   std::size_t camera_info = 0;     // camera_info messages on the selected topic
   std::map<std::string, std::size_t> skipped;  // frames BagInput could not use, by reason
+  // Messages whose arrays claim more than their record holds (bag_message_bounds.h), by
+  // topic: skipped, the bag read on (a corrupt image's frame is lost, its partner dropped as
+  // late; a corrupt camera_info leaves the previous one in use).
+  std::map<std::string, std::size_t> corrupt_messages;
+  std::string first_corrupt;  // what was wrong with the first of them
 };
 
 struct BagInputOptions {
@@ -187,6 +193,9 @@ class BagInput {
   TopicSelection selection_;
   std::vector<BagTopicInfo> bag_topics_;
   std::set<std::string> compressed_topics_;
+  // instantiateChecked (bag_message_bounds.h), a corrupt message skipped and counted.
+  template <class T>
+  boost::shared_ptr<T> readCounted(const rosbag::MessageInstance& m);
   double tolerance_;
   StampOffset offset_;
   bool offset_given_ = false;

@@ -24,8 +24,14 @@ namespace pdt {
 std::string arrayLengthProblem(const std::string& datatype, const uint8_t* data,
                                std::size_t size);
 
+// One message whose arrays do not fit its record; the records around it are sound.
+class CorruptMessage : public rosbag::BagFormatException {
+ public:
+  using rosbag::BagFormatException::BagFormatException;
+};
+
 // m.instantiate<T>() with that check first: null for another type (as instantiate), throws
-// rosbag::BagFormatException naming the topic and the problem.
+// CorruptMessage naming the topic and the problem.
 template <class T>
 boost::shared_ptr<T> instantiateChecked(const rosbag::MessageInstance& m) {
   if (!m.isType<T>()) return nullptr;
@@ -35,7 +41,7 @@ boost::shared_ptr<T> instantiateChecked(const rosbag::MessageInstance& m) {
   m.write(out);
   const std::string problem = arrayLengthProblem(m.getDataType(), bytes.data(), bytes.size());
   if (!problem.empty()) {
-    throw rosbag::BagFormatException("corrupt " + m.getDataType() + " message on " +
+    throw CorruptMessage("corrupt " + m.getDataType() + " message on " +
                                      m.getTopic() + ": " + problem);
   }
   auto msg = boost::make_shared<T>();

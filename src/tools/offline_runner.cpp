@@ -372,6 +372,17 @@ int main(int argc, char** argv) {
   std::vector<std::pair<std::string, std::string>> mounts, skipped;
   for (const auto& [k, n] : mounting_used) mounts.emplace_back(k, std::to_string(n));
   for (const auto& [k, n] : summary.skipped) skipped.emplace_back(k, std::to_string(n));
+  std::vector<std::pair<std::string, std::string>> corrupt;
+  std::size_t corrupt_total = 0;
+  for (const auto& [topic, n] : c.corrupt_messages) {
+    corrupt.emplace_back(topic, std::to_string(n));
+    corrupt_total += n;
+  }
+  if (corrupt_total > 0) {  // even with --quiet: data was lost
+    std::fprintf(stderr, "WARNING: %zu corrupt messages skipped (their arrays claim more than "
+                 "their records hold; run.json has them by topic); the first: %s\n",
+                 corrupt_total, c.first_corrupt.c_str());
+  }
   std::vector<std::pair<std::string, std::string>> floor_json;
   for (const auto& [k, n] : floor_sources) floor_json.emplace_back(k, std::to_string(n));
   floor_json.emplace_back("prior_disagrees", std::to_string(floor_disagreements));
@@ -401,7 +412,7 @@ int main(int argc, char** argv) {
       {"late", std::to_string(c.late)},
       {"camera_info_messages", std::to_string(c.camera_info)},
       {"mounting", pdt::jsonObject(mounts, 3)}, {"floor", pdt::jsonObject(floor_json, 3)},
-      {"skipped", pdt::jsonObject(skipped, 3)}};
+      {"skipped", pdt::jsonObject(skipped, 3)}, {"corrupt_messages", pdt::jsonObject(corrupt, 3)}};
   // What was read: the topics used and how they were chosen, the stamp offset.
   const pdt::TopicSelection& sel = input->selection();
   auto topicJson = [](const pdt::SelectedTopic& t) {

@@ -31,6 +31,8 @@ EXPECTED = {
     "depth all 0": (0, r"30 of 30 frames have no valid depth pixel", 30),
     "depth all NaN": (0, r"30 of 30 frames have no valid depth pixel", 30),
     "stamps out of order": (0, r"", 30),
+    "camera_info array past its record": (0, r"1 corrupt messages skipped .*D states 2147483647",
+                                          30),
 }
 
 
