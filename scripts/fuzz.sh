@@ -3,8 +3,10 @@
 # their own build tree (.ws/build_fuzz, .ws/devel_fuzz; static libraries, so that libFuzzer
 # sees the coverage of the whole core), runs each one, and prints per
 # target the executions, the coverage (edges, features), the corpus and the findings.
-#   bash scripts/fuzz.sh [--runs N] [--smoke] [--only TARGET]
+#   bash scripts/fuzz.sh [--runs N] [--jobs J] [--smoke] [--only TARGET]
 # --runs N   executions per target (default 100000)
+# --jobs J   J fuzzing processes per target sharing its corpus, N/J executions each
+#            (default 1; the reported executions are their sum)
 # --smoke    a fixed-seed run of a few seconds per target plus its regression inputs: what
 #            the test command runs
 # Corpora grow in out/fuzz/corpus/<target>; a crashing input is saved in
@@ -15,11 +17,13 @@ source "$(dirname "${BASH_SOURCE[0]}")/setup.sh"
 PDT_WITH_FUZZ=1 pdt_setup >/dev/null || exit 1
 set +e  # setup.sh's -e: a fuzzer's finding must be reported, not end the script
 RUNS=100000
+JOBS=1
 SMOKE=0
 ONLY=""
 while [ $# -gt 0 ]; do
   case $1 in
     --runs) RUNS=$2; shift 2 ;;
+    --jobs) JOBS=$2; shift 2 ;;
     --smoke) SMOKE=1; shift ;;
     --only) ONLY=$2; shift 2 ;;
     -h|--help) sed -n 2,12p "$0"; exit 0 ;;
@@ -87,11 +91,23 @@ for t in "${TARGETS[@]}"; do
   fi
   start=$(date +%s)
   touch "$OUT/$t.start"
-  "$bin" "${limit[@]}" -print_final_stats=1 -max_len=65536 -rss_limit_mb=4096 \
-    -artifact_prefix="$findings/" "$corpus" "${seeds[@]}" >"$OUT/$t.log" 2>&1
-  rc=$?
+  if [ "$SMOKE" = 0 ] && [ "$JOBS" -gt 1 ]; then
+    limit[0]=-runs=$((RUNS / JOBS))
+    # libFuzzer writes job i's output to fuzz-i.log in the working directory.
+    (cd "$OUT" && rm -f fuzz-*.log && "$bin" "${limit[@]}" -jobs="$JOBS" -workers="$JOBS" \
+      -print_final_stats=1 -max_len=65536 -rss_limit_mb=4096 -artifact_prefix="$findings/" \
+      "$corpus" "${seeds[@]}" >"$OUT/$t.jobs.log" 2>&1)
+    rc=$?
+    cat "$OUT"/fuzz-*.log >"$OUT/$t.log"
+    grep -q -E 'ERROR: (AddressSanitizer|libFuzzer|LeakSanitizer)|runtime error|invariant violated' \
+      "$OUT/$t.log" && rc=1
+  else
+    "$bin" "${limit[@]}" -print_final_stats=1 -max_len=65536 -rss_limit_mb=4096 \
+      -artifact_prefix="$findings/" "$corpus" "${seeds[@]}" >"$OUT/$t.log" 2>&1
+    rc=$?
+  fi
   secs=$(( $(date +%s) - start ))
-  execs=$(grep -o 'stat::number_of_executed_units: [0-9]*' "$OUT/$t.log" | tail -1 | awk '{print $2}')
+  execs=$(grep -o 'stat::number_of_executed_units: [0-9]*' "$OUT/$t.log" | awk '{s += $2} END {print s}')
   status=$(grep -E '^#[0-9]+' "$OUT/$t.log" | tail -1)
   cov=$(echo "$status" | grep -o 'cov: [0-9]*' | awk '{print $2}')
   ft=$(echo "$status" | grep -o 'ft: [0-9]*' | awk '{print $2}')

@@ -1,5 +1,7 @@
 #include "bag_file_check.h"
 
+#include <algorithm>
+
 #include <bzlib.h>
 #include <roslz4/lz4s.h>
 
@@ -84,13 +86,17 @@ std::string checkHeaderFields(const char* h, std::size_t len) {
 // The records inside a chunk's (decompressed) data: the same <len><header><len><data> walk
 // as the file's, and every header's fields inside their header. rosbag parses these without
 // checking a header's length against the chunk (a heap over-read on a corrupt one).
-std::string checkChunkRecords(const std::vector<char>& data, std::uint64_t chunk_pos) {
+// `starts`: the offset of each record, in order (what the index records point at).
+std::string checkChunkRecords(const std::vector<char>& data, std::uint64_t chunk_pos,
+                              std::vector<std::uint32_t>& starts) {
+  starts.clear();
   const auto at = [&](std::size_t p) {
     return "it is corrupt: the chunk at byte " + std::to_string(chunk_pos) +
            " holds a record at offset " + std::to_string(p) + " that ";
   };
   for (std::size_t pos = 0; pos < data.size();) {
     const std::size_t record = pos;
+    starts.push_back(static_cast<std::uint32_t>(record));
     bool connection = false;
     for (int part = 0; part < 2; ++part) {
       if (data.size() - pos < 4) return at(record) + "is cut off";
@@ -143,6 +149,24 @@ std::string decompressChunk(const std::vector<char>& header, std::vector<char>& 
   return "";
 }
 
+// An index data record (op 0x04, version 1: <time 8 bytes><offset 4 bytes> per message)
+// points into the chunk before it; rosbag reads a message header at each offset without
+// checking it (a wild read on a corrupt one, found by pdt_fuzz_bag_input). Every offset must
+// be the start of one of that chunk's records.
+std::string checkIndexOffsets(const std::vector<char>& data, std::uint64_t index_pos,
+                              const std::vector<std::uint32_t>& chunk_starts) {
+  const auto at = "it is corrupt: the index record at byte " + std::to_string(index_pos);
+  if (data.size() % 12 != 0) return at + " is not a whole number of entries";
+  for (std::size_t e = 0; e < data.size(); e += 12) {
+    const std::uint32_t offset = le32(&data[e + 8]);
+    if (!std::binary_search(chunk_starts.begin(), chunk_starts.end(), offset)) {
+      return at + " points at offset " + std::to_string(offset) +
+             " of its chunk, where no record starts";
+    }
+  }
+  return "";
+}
+
 }  // namespace
 
 std::string checkBagRecords(const std::string& path) {
@@ -152,6 +176,8 @@ std::string checkBagRecords(const std::string& path) {
   std::uint64_t pos = kMagicLen;
   char len_bytes[4];
   std::vector<char> header, data, plain;
+  std::vector<std::uint32_t> chunk_starts;
+  bool chunk_walked = false;  // the last chunk was decompressed and its records walked
   // Every record is <header_len><header><data_len><data>; neither length may run past the
   // end of the file (rosbag would allocate what a corrupt length says: gigabytes).
   while (pos < size) {
@@ -172,7 +198,10 @@ std::string checkBagRecords(const std::string& path) {
       std::vector<char>& buf = part == 0 ? header : data;
       const bool chunk = part == 1 && headerField(header, "op") == std::string(1, '\x05');
       const bool connection = part == 1 && isConnection(header.data(), header.size());
-      if (part == 0 || chunk || connection) {
+      const bool index =
+          part == 1 && chunk_walked && headerField(header, "op") == std::string(1, '\x04') &&
+          headerField(header, "ver") == std::string("\x01\x00\x00\x00", 4);
+      if (part == 0 || chunk || connection || index) {
         buf.resize(len);
         if (!f.read(buf.data(), static_cast<std::streamsize>(len))) return "";
       }
@@ -185,7 +214,15 @@ std::string checkBagRecords(const std::string& path) {
         if (std::string why = decompressChunk(header, data, plain, record); !why.empty()) {
           return why;
         }
-        if (std::string why = checkChunkRecords(plain, record); !why.empty()) return why;
+        if (std::string why = checkChunkRecords(plain, record, chunk_starts); !why.empty()) {
+          return why;
+        }
+        chunk_walked = !plain.empty() || data.empty();
+      }
+      if (index) {
+        if (std::string why = checkIndexOffsets(data, record, chunk_starts); !why.empty()) {
+          return why;
+        }
       }
       pos += len;
     }
