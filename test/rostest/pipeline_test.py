@@ -7,11 +7,8 @@ margin), not the project's accuracy targets, which the evaluation benchmark repo
 """
 
 import csv
-import glob
 import os
 import subprocess
-import sys
-import tempfile
 import threading
 import unittest
 
@@ -19,7 +16,7 @@ import numpy as np
 import rospy
 import rostest
 from diagnostic_msgs.msg import DiagnosticArray
-from graph_play import play_into_graph
+from graph_play import generate_bag, play_into_graph
 from pdt.msg import (
     DetectedPersonArray,
     MBOTpersonGTData,
@@ -28,11 +25,10 @@ from pdt.msg import (
 )
 from scipy.optimize import linear_sum_assignment
 
-HERE = os.path.dirname(os.path.abspath(__file__))
-SCRIPTS = os.path.join(HERE, "..", "..", "scripts")
 MATCH_M = 0.5          # a detection is on a person within 0.5 m on the ground (per instance)
 MIN_VISIBLE = 0.5      # GT persons counted as "must detect": at least half the body visible
 MAX_RANGE_M = 5.0      # ... and within 5 m of the robot
+FLOOR_SETTLE_S = 2.0   # after a frame the graph dropped, its floor filter may differ this long
 
 
 def counted(person):
@@ -71,12 +67,8 @@ class PipelineTest(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
         rospy.init_node("pipeline_test")
-        cls.tmp = tempfile.mkdtemp(prefix="pdt_pipeline_")
-        subprocess.run([sys.executable, os.path.join(SCRIPTS, "pdt_generate"),
-                        rospy.get_param("~scenario"), "--split", "eval", "--quiet",
-                        "--duration", str(rospy.get_param("~duration")), "--out", cls.tmp],
-                       check=True, stdout=subprocess.DEVNULL)
-        cls.bag = glob.glob(os.path.join(cls.tmp, "*.bag"))[0]
+        cls.bag = generate_bag("pdt_pipeline_")
+        cls.tmp = os.path.dirname(cls.bag)
         cls.lock = threading.Lock()
         cls.gt, cls.dets, cls.tracks, cls.estimates = {}, {}, {}, []
         rospy.Subscriber("/pdt/gt/persons", PersonGroundTruthArray, cls.keep(cls.gt), queue_size=50)
@@ -150,8 +142,18 @@ class PipelineTest(unittest.TestCase):
             for row in csv.DictReader(f):
                 offline.setdefault(int(row["stamp_ns"]), []).append(
                     (float(row["x"]), float(row["y"])))
+        with open(os.path.join(out, "frames.csv")) as f:
+            frames = [int(row["stamp_ns"]) for row in csv.DictReader(f)]
+        # A frame the graph dropped under load (a full queue) is one floor-tracker update
+        # the runner made and the graph did not: the floor, and so a borderline detection,
+        # may differ for a while after it. Those frames are not compared.
+        dropped = [t for t in frames if t not in self.dets]
+        self.assertLessEqual(len(dropped), 0.05 * len(frames), f"graph dropped {dropped}")
+        settle_ns = int(FLOOR_SETTLE_S * 1e9)
         compared = 0
         for stamp, dets in self.dets.items():
+            if any(0 < stamp - t <= settle_ns for t in dropped):
+                continue
             graph = sorted((round(d.position.x, 3), round(d.position.y, 3))
                            for d in dets.detections)
             mine = sorted((round(x, 3), round(y, 3)) for x, y in offline.get(stamp, []))
