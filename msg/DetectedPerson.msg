@@ -3,7 +3,7 @@
 uint8 DETECTOR_HOG = 0        # HOG + linear SVM on a segmented blob
 uint8 DETECTOR_HAAR = 1       # Haar upper-body cascade (fallback when HOG finds nobody)
 uint8 DETECTOR_DEPTH = 2      # depth blob only (no image classifier confirmed it)
-uint8 DETECTOR_HEAD_SHOULDERS = 3  # depth head-and-shoulders profile (close person, legs out of view)
+uint8 DETECTOR_HEAD_SHOULDERS = 3  # depth head-and-shoulders profile (close person, legs out of view; or a whole body HOG scored above 0 but under its threshold)
 
 uint32 detection_id           # index of the detection within its frame (0-based), no unit
 float32 confidence            # classifier score, no unit; higher is more certain (HOG: SVM margin, Haar: neighbour count, head-shoulders: shoulder/head width ratio)
