@@ -39,10 +39,13 @@ boost::shared_ptr<T> instantiateChecked(const rosbag::MessageInstance& m) {
   bytes.resize(m.size());
   ros::serialization::OStream out(bytes.data(), static_cast<uint32_t>(bytes.size()));
   m.write(out);
-  const std::string problem = arrayLengthProblem(m.getDataType(), bytes.data(), bytes.size());
+  // T's own type, not the connection's string: isType<T>() compares md5sums only, so a
+  // corrupt type string would otherwise skip the check (found by pdt_fuzz_bag_input).
+  const std::string problem = arrayLengthProblem(ros::message_traits::datatype<T>(),
+                                                 bytes.data(), bytes.size());
   if (!problem.empty()) {
-    throw CorruptMessage("corrupt " + m.getDataType() + " message on " +
-                                     m.getTopic() + ": " + problem);
+    throw CorruptMessage("corrupt " + std::string(ros::message_traits::datatype<T>()) +
+                         " message on " + m.getTopic() + ": " + problem);
   }
   auto msg = boost::make_shared<T>();
   ros::serialization::IStream in(bytes.data(), static_cast<uint32_t>(bytes.size()));
