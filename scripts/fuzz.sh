@@ -76,10 +76,6 @@ for t in "${TARGETS[@]}"; do
     echo "[fuzz] $t: $(ls "$regressions" | wc -l) regression inputs pass"
   fi
   limit=(-runs="$RUNS")
-  # LeakSanitizer's check after every input that allocates more than it frees is most of a
-  # bag_input execution (50 ms of 63, measured on the seed): the campaign runs without it,
-  # the smoke and the regression inputs with it.
-  [ "$t" = bag_input ] && limit+=(-detect_leaks=0)
   if [ "$SMOKE" = 1 ]; then
     # A fixed seed and run count: the test command's smoke is the same run every time (a
     # new finding must not make CI flaky), a few seconds per target.

@@ -4,6 +4,7 @@
 // An exception is the documented failure (the runner prints it and exits 2); a crash, a
 // sanitizer report or a violated invariant is a finding.
 #include <ros/time.h>
+#include <rosbag/bag.h>
 #include <unistd.h>
 
 #include <cstdio>
@@ -17,8 +18,21 @@
 
 using namespace pdt;
 
+// rosbag loads its encryptor plugin through class_loader on every open and unloads it on
+// close: a dlopen and a dlclose per input were two thirds of an execution, and slowed the
+// campaign as the process aged. One bag kept open holds the plugin for the whole process.
+static rosbag::Bag& pluginKeeper() {
+  static rosbag::Bag bag;
+  return bag;
+}
+
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
   ros::Time::init();
+  char name[] = "/tmp/pdt_fuzz_keeper_XXXXXX";
+  const int fd = mkstemp(name);
+  if (fd >= 0) close(fd);
+  pluginKeeper().open(name, rosbag::bagmode::Write);
+  std::remove(name);
   return 0;
 }
 
