@@ -1,6 +1,7 @@
 #include "pdt/core/blob.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -8,11 +9,24 @@ namespace pdt {
 
 namespace {
 
-// q-th quantile (0..1) by partial sort; `v` is reordered.
-float quantile(std::vector<float>& v, float q) {
-  const size_t k = std::min(v.size() - 1, static_cast<size_t>(q * (v.size() - 1) + 0.5f));
-  std::nth_element(v.begin(), v.begin() + k, v.end());
-  return v[k];
+size_t quantileRank(size_t n, float q) {
+  return std::min(n - 1, static_cast<size_t>(q * (n - 1) + 0.5f));
+}
+
+// The q-th quantiles (0..1, ascending) by partial sorts; `v` is reordered. After selecting
+// rank k, every element past k is >= v[k], so the next, higher rank is selected among those
+// only: the same values as independent selections over all of `v`, at less cost.
+template <size_t N>
+std::array<float, N> quantiles(std::vector<float>& v, const std::array<float, N>& q) {
+  std::array<float, N> out{};
+  auto from = v.begin();
+  for (size_t i = 0; i < N; ++i) {
+    const auto at = v.begin() + static_cast<long>(quantileRank(v.size(), q[i]));
+    std::nth_element(from, at, v.end());
+    out[i] = *at;
+    from = at;
+  }
+  return out;
 }
 
 struct Accumulator {
@@ -107,11 +121,13 @@ std::vector<Blob> extractBlobs(const SegmentationResult& seg) {
     b.centroid = (a.sum / static_cast<double>(a.up.size())).cast<float>();
     // 1 % trimmed on each side: robust to the few flying pixels the region growing lets
     // through, and within 2 % of the true extent of a uniformly covered surface.
-    b.width = quantile(a.across, 0.99f) - quantile(a.across, 0.01f);
-    const float lo = quantile(a.up, 0.01f), hi = quantile(a.up, 0.99f);
-    b.height = hi - lo;
+    const std::array<float, 2> across = quantiles<2>(a.across, {0.01f, 0.99f});
+    b.width = across[1] - across[0];
     // The head is a small share of a body's pixels: trim the top less.
-    b.top_height = ax.has_floor ? quantile(a.up, 0.998f) : nan;
+    const std::array<float, 3> up = quantiles<3>(a.up, {0.01f, 0.99f, 0.998f});
+    const float lo = up[0];
+    b.height = up[1] - lo;
+    b.top_height = ax.has_floor ? up[2] : nan;
     b.bottom_height = ax.has_floor ? lo : nan;
     b.depth_min = a.zmin;
     b.depth_max = a.zmax;

@@ -7,6 +7,8 @@
 #include <limits>
 #include <stdexcept>
 
+#include "pdt/core/box_average.h"
+
 namespace pdt {
 
 void loadHogModel(const std::string& path, cv::HOGDescriptor& hog) {
@@ -71,14 +73,14 @@ cv::Mat extractWindowRegion(const cv::Mat& image, const PersonWindow& w, float s
   const int dx0 = to_dst(sx0, ox, out_size.width), dx1 = to_dst(sx1, ox, out_size.width);
   const int dy0 = to_dst(sy0, oy, out_size.height), dy1 = to_dst(sy1, oy, out_size.height);
   if (dx1 <= dx0 || dy1 <= dy0) return {};
-  // Anti-aliasing: an integer-factor box average first (OpenCV's fast INTER_AREA path; the
-  // generic non-integer one costs ~10x more), then bilinear to the exact size.
+  // Anti-aliasing: an integer-factor box average first (INTER_AREA's integer path, in
+  // box_average.h; the generic non-integer one costs ~10x more), then bilinear to the
+  // exact size.
   cv::Mat src = image(cv::Rect(sx0, sy0, sx1 - sx0, sy1 - sy0));
   const int n = std::max(1, static_cast<int>(1.0f / k));
   cv::Mat boxed, resized;
   if (n >= 2 && src.cols >= n && src.rows >= n) {
-    src = src(cv::Rect(0, 0, src.cols / n * n, src.rows / n * n));
-    cv::resize(src, boxed, cv::Size(src.cols / n, src.rows / n), 0, 0, cv::INTER_AREA);
+    boxAverage(src, n, boxed);
     src = boxed;
   }
   cv::resize(src, resized, cv::Size(dx1 - dx0, dy1 - dy0), 0, 0, cv::INTER_LINEAR);
