@@ -191,39 +191,46 @@ int findWalls(const cv::Mat& points, const cv::Mat& candidates, const Eigen::Vec
   const PlaneAccept vertical = [&](const FloorPlane& pl) {
     return std::abs(pl.normal.dot(up)) < sin_max;
   };
-  cv::Mat inl(points.size(), CV_8UC1);
-  int total = 0;
+  // The planes first: each round looks only at the samples no earlier plane explains, so
+  // the sequence of planes does not depend on the masks made from them below.
+  std::vector<FloorPlane> planes;
   for (int w = 0; w < params.max_walls && static_cast<int>(pts.size()) >= params.min_inliers;
        ++w) {
     const std::optional<PlaneFit> fit = fitPlaneRansac(pts, params.ransac, vertical, 0xa11 + w);
     if (!fit || fit->inliers < params.min_inliers) break;
-    const FloorPlane& pl = fit->plane;
-    inl.setTo(0);
-    // The inliers' bounding box: components, statistics and the mask only look inside it.
-    int r0 = points.rows, r1 = -1, c0 = points.cols, c1 = -1;
-    for (int r = 0; r < points.rows; ++r) {
-      const cv::Vec3f* row = points.ptr<cv::Vec3f>(r);
-      const uchar* cand = candidates.ptr<uchar>(r);
-      uchar* o = inl.ptr<uchar>(r);
-      for (int c = 0; c < points.cols; ++c) {
-        const Eigen::Vector3f p(row[c][0], row[c][1], row[c][2]);
-        if (cand[c] && p.z() > 0.0f && planeInlier(pl, p, params.ransac)) {
-          o[c] = 255;
-          r0 = std::min(r0, r);
-          r1 = std::max(r1, r);
-          c0 = std::min(c0, c);
-          c1 = std::max(c1, c);
-        }
-      }
-    }
-    if (r1 >= 0) {
-      const cv::Rect box(c0, r0, c1 - c0 + 1, r1 - r0 + 1);
-      total += markWallPieces(points, inl, box, pl, up, pixel_area, params, wall_mask);
-    }
-    // Drop this plane's samples either way, so the next round looks for another plane.
+    const FloorPlane& pl = planes.emplace_back(fit->plane);
     pts.erase(std::remove_if(pts.begin(), pts.end(),
                              [&](const Eigen::Vector3f& p) { return planeInlier(pl, p, params.ransac); }),
               pts.end());
+  }
+  // Then every plane's inlier mask in one pass over the points (it was one pass per plane,
+  // a third of the segmentation's time), with the inliers' bounding box: components,
+  // statistics and the mask only look inside it.
+  std::vector<cv::Mat> inliers(planes.size());
+  std::vector<int> r0(planes.size(), points.rows), r1(planes.size(), -1),
+      c0(planes.size(), points.cols), c1(planes.size(), -1);
+  for (cv::Mat& m : inliers) m = cv::Mat::zeros(points.size(), CV_8UC1);
+  for (int r = 0; r < points.rows; ++r) {
+    const cv::Vec3f* row = points.ptr<cv::Vec3f>(r);
+    const uchar* cand = candidates.ptr<uchar>(r);
+    for (int c = 0; c < points.cols; ++c) {
+      const Eigen::Vector3f p(row[c][0], row[c][1], row[c][2]);
+      if (!cand[c] || !(p.z() > 0.0f)) continue;
+      for (size_t i = 0; i < planes.size(); ++i) {
+        if (!planeInlier(planes[i], p, params.ransac)) continue;
+        inliers[i].ptr<uchar>(r)[c] = 255;
+        r0[i] = std::min(r0[i], r);
+        r1[i] = std::max(r1[i], r);
+        c0[i] = std::min(c0[i], c);
+        c1[i] = std::max(c1[i], c);
+      }
+    }
+  }
+  int total = 0;
+  for (size_t i = 0; i < planes.size(); ++i) {
+    if (r1[i] < 0) continue;
+    const cv::Rect box(c0[i], r0[i], c1[i] - c0[i] + 1, r1[i] - r0[i] + 1);
+    total += markWallPieces(points, inliers[i], box, planes[i], up, pixel_area, params, wall_mask);
   }
   return total;
 }
