@@ -142,12 +142,16 @@ int markWallPieces(const cv::Mat& points, const cv::Mat& inliers, const cv::Rect
   const Eigen::Vector3f along = pl.normal.cross(up).normalized();
   std::vector<float> area(n, 0.0f), lo_h(n, 1e9f), hi_h(n, -1e9f), lo_v(n, 1e9f),
       hi_v(n, -1e9f);
+  // A piece is wall once any of its measures passes its limit, and they only grow (sums of
+  // positive areas, running extremes): the rest of a wall's pixels need not be measured,
+  // and most pixels belong to walls.
+  std::vector<uchar> is_wall(n, 0);
   for (int r = roi.y; r < roi.br().y; ++r) {
     const cv::Vec3f* row = points.ptr<cv::Vec3f>(r);
     const int* l = cc.ptr<int>(r - roi.y);
     for (int c = roi.x; c < roi.br().x; ++c) {
       const int k = l[c - roi.x];
-      if (!k) continue;
+      if (!k || is_wall[k]) continue;
       const Eigen::Vector3f p(row[c][0], row[c][1], row[c][2]);
       const float cos_inc = std::max(0.2f, std::abs(pl.normal.dot(p.normalized())));
       area[k] += pixel_area * p.z() * p.z() / cos_inc;
@@ -156,12 +160,9 @@ int markWallPieces(const cv::Mat& points, const cv::Mat& inliers, const cv::Rect
       hi_h[k] = std::max(hi_h[k], h);
       lo_v[k] = std::min(lo_v[k], v);
       hi_v[k] = std::max(hi_v[k], v);
+      is_wall[k] = area[k] >= params.min_area || hi_h[k] - lo_h[k] >= params.min_width ||
+                   hi_v[k] - lo_v[k] >= params.min_height;
     }
-  }
-  std::vector<uchar> is_wall(n, 0);
-  for (int k = 1; k < n; ++k) {
-    is_wall[k] = area[k] >= params.min_area || hi_h[k] - lo_h[k] >= params.min_width ||
-                 hi_v[k] - lo_v[k] >= params.min_height;
   }
   int total = 0;
   for (int r = roi.y; r < roi.br().y; ++r) {
