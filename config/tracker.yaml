@@ -118,15 +118,19 @@ confirmed_timeout: 2.0
 reid_window: 5.0
 # Re-identification of a person lost for longer (src/core/reid_gallery.cpp): a deleted
 # confirmed track with at least reid_min_hits hits (default 15: enough frames for a stable
-# colour model) is remembered for reid_memory seconds after its last hit (default 15: 10 s
-# out of view beyond reid_window). A newly confirmed track takes back its id when the torso
-# hue-saturation histograms are within reid_max_appearance_distance (Bhattacharyya, no unit,
-# default 0.4; SYNTHETIC training split, three_people + out_and_back: a person's model at
-# loss against the same person's first 10 frames 0.01-0.15, against another person
-# 0.52-0.98) and it is within reid_reach_base + reid_max_speed * (time since the last hit)
-# of where the person was lost (defaults 1.0 m, 1.5 m/s: a brisk walk).
+# colour model) is remembered for reid_memory seconds after its last hit. Core default 15
+# (10 s out of view beyond reid_window); shipped 60, so that someone who steps into the
+# next room for up to a minute comes back as the same person (SYNTHETIC training split,
+# long_mixed, whose people are away 19-40 s: IDF1 0.469 -> 0.899, ID switches 4 -> 1, MOTA
+# 0.823 -> 0.824). A newly confirmed track takes back its id when the torso hue-saturation
+# histograms are within reid_max_appearance_distance (Bhattacharyya, no unit, default 0.4;
+# SYNTHETIC training split, three_people + out_and_back: a person's model at loss against
+# the same person's first 10 frames 0.01-0.15, against another person 0.52-0.98) and it is
+# within reid_reach_base + reid_max_speed * (time since the last hit) of where the person
+# was lost (defaults 1.0 m, 1.5 m/s: a brisk walk). After ten seconds that reach spans a
+# home, so for the longer absences the colours alone decide.
 reid_gallery: true
-reid_memory: 15.0
+reid_memory: 60.0
 reid_max_appearance_distance: 0.4
 reid_reach_base: 1.0
 reid_max_speed: 1.5

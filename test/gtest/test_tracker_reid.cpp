@@ -1,6 +1,8 @@
-// Re-identification after a long absence: the lost person's colours and reach decide.
+// Re-identification after a long absence, with the shipped tracker.yaml: the lost person's
+// colours and reach decide, for up to its reid_memory.
 #include <gtest/gtest.h>
 
+#include "shipped_config.h"
 #include "tracker_sim.h"
 
 namespace {
@@ -14,6 +16,7 @@ constexpr double kDt = 1.0 / 15.0;
 std::pair<std::uint32_t, std::uint32_t> idsBeforeAndAfter(double wait, int return_hue,
                                                           double return_y = 2.5) {
   Sim sim;
+  sim.params = pdt_test::shippedConfig().tracker;
   const double back = 2.5 + wait;
   pdt_test::SimPerson leaver = pdt_test::person([=](double t) -> Eigen::Vector2d {
     return t < 2.5 ? Eigen::Vector2d(3.0, t) : Eigen::Vector2d(NAN, NAN);
@@ -41,8 +44,16 @@ TEST(Reid, AnotherPersonWhereTheFirstLeftGetsANewId) {
   EXPECT_NE(after, before);
 }
 
+TEST(Reid, SamePersonBackAfterFortySecondsInTheNextRoomKeepsTheId) {
+  ASSERT_GE(pdt_test::shippedConfig().tracker.reid.memory, 45.0);
+  const auto [before, after] = idsBeforeAndAfter(40.0, 2);
+  EXPECT_NE(before, 0u);
+  EXPECT_EQ(after, before);
+}
+
 TEST(Reid, ForgottenAfterTheMemory) {
-  const auto [before, after] = idsBeforeAndAfter(20.0, 2);
+  const double memory = pdt_test::shippedConfig().tracker.reid.memory;
+  const auto [before, after] = idsBeforeAndAfter(memory + 5.0, 2);
   EXPECT_NE(after, 0u);
   EXPECT_NE(after, before);
 }
