@@ -204,9 +204,9 @@ int findWalls(const cv::Mat& points, const cv::Mat& candidates, const Eigen::Vec
                              [&](const Eigen::Vector3f& p) { return planeInlier(pl, p, params.ransac); }),
               pts.end());
   }
-  // Then every plane's inlier mask in one pass over the points (it was one pass per plane,
-  // a third of the segmentation's time), with the inliers' bounding box: components,
-  // statistics and the mask only look inside it.
+  // Then every plane's inlier mask in one pass, so the points are read once rather than once
+  // per plane, with each plane's inlier bounding box: components, statistics and the mask
+  // only look inside it.
   std::vector<cv::Mat> inliers(planes.size());
   std::vector<int> r0(planes.size(), points.rows), r1(planes.size(), -1),
       c0(planes.size(), points.cols), c1(planes.size(), -1);
