@@ -96,7 +96,9 @@ void RunWriter::write(const FrameRecord& r, const DetectedPersonArray& dets,
   if (r.floor && r.floor->source != FloorTrackSource::kNone) {
     constexpr double kDeg = 180.0 / 3.14159265358979;
     const FloorPose& p = r.floor->pose;
-    std::fprintf(frames_, "%s,%.4f,%.3f,%.3f,%d\n", floorSourceName(r.floor->source), p.height,
+    // Micrometres and 1e-5 deg: enough to tell whether two runs hold the same floor state
+    // (the rostest compares the nodelet graph with this runner only where they do).
+    std::fprintf(frames_, "%s,%.6f,%.5f,%.5f,%d\n", floorSourceName(r.floor->source), p.height,
                  p.pitch * kDeg, p.roll * kDeg, r.floor->prior_disagrees ? 1 : 0);
   } else {
     std::fprintf(frames_, "%s,,,,0\n", r.floor ? "none" : "");

@@ -18,6 +18,7 @@ import rostest
 from diagnostic_msgs.msg import DiagnosticArray
 from graph_play import generate_bag, play_into_graph
 from pdt.msg import (
+    DepthBlobArray,
     DetectedPersonArray,
     MBOTpersonGTData,
     PersonGroundTruthArray,
@@ -28,7 +29,28 @@ from scipy.optimize import linear_sum_assignment
 MATCH_M = 0.5          # a detection is on a person within 0.5 m on the ground (per instance)
 MIN_VISIBLE = 0.5      # GT persons counted as "must detect": at least half the body visible
 MAX_RANGE_M = 5.0      # ... and within 5 m of the robot
-FLOOR_SETTLE_S = 2.0   # after a frame the graph dropped, its floor filter may differ this long
+# Same floor state: the graph's floor (on /pdt/blobs) and the runner's (frames.csv) within
+# the CSV's precision. The floor filter never forgets exactly: after one frame that only one
+# of them saw (a frame the graph dropped at start-up or under load, tf or camera_info that
+# came late), the two states differ by micrometres for seconds (measured on this sequence:
+# 3.5-4 s after dropping frame 0 or 1), and a blob at the edge of the filter's bounds can
+# flip on that. Detections are compared where the floors agree; elsewhere the floors must
+# still be close.
+SAME_FLOOR_M, SAME_FLOOR_DEG = 5e-6, 5e-5
+CLOSE_FLOOR_M, CLOSE_FLOOR_DEG = 0.01, 0.5
+
+
+def floor_gap(blobs, frame):
+    """(|height|, |pitch|, |roll|) differences (m, deg, deg) between the graph's floor on a
+    DepthBlobArray and the runner's frames.csv row; None when either has none."""
+    if blobs is None or frame is None or not frame["camera_height"]:
+        return None
+    nx, ny, nz, d = blobs.floor_plane  # n = (cos p sin r, -cos p cos r, -sin p), d = height
+    pitch = np.degrees(np.arcsin(np.clip(-nz, -1.0, 1.0)))
+    roll = np.degrees(np.arctan2(nx, -ny))
+    return (abs(d - float(frame["camera_height"])),
+            abs(pitch - float(frame["camera_pitch_deg"])),
+            abs(roll - float(frame["camera_roll_deg"])))
 
 
 def counted(person):
@@ -71,6 +93,8 @@ class PipelineTest(unittest.TestCase):
         cls.tmp = os.path.dirname(cls.bag)
         cls.lock = threading.Lock()
         cls.gt, cls.dets, cls.tracks, cls.estimates = {}, {}, {}, []
+        cls.floors = {}
+        rospy.Subscriber("/pdt/blobs", DepthBlobArray, cls.keep(cls.floors), queue_size=50)
         rospy.Subscriber("/pdt/gt/persons", PersonGroundTruthArray, cls.keep(cls.gt), queue_size=50)
         rospy.Subscriber("/pdt/detections", DetectedPersonArray, cls.keep(cls.dets), queue_size=50)
         rospy.Subscriber("/pdt/tracks", TrackedPersonArray, cls.keep(cls.tracks), queue_size=50)
@@ -143,16 +167,19 @@ class PipelineTest(unittest.TestCase):
                 offline.setdefault(int(row["stamp_ns"]), []).append(
                     (float(row["x"]), float(row["y"])))
         with open(os.path.join(out, "frames.csv")) as f:
-            frames = [int(row["stamp_ns"]) for row in csv.DictReader(f)]
-        # A frame the graph dropped under load (a full queue) is one floor-tracker update
-        # the runner made and the graph did not: the floor, and so a borderline detection,
-        # may differ for a while after it. Those frames are not compared.
+            frames = {int(row["stamp_ns"]): row for row in csv.DictReader(f)}
         dropped = [t for t in frames if t not in self.dets]
         self.assertLessEqual(len(dropped), 0.05 * len(frames), f"graph dropped {dropped}")
-        settle_ns = int(FLOOR_SETTLE_S * 1e9)
-        compared = 0
+        compared, diverged = 0, []
         for stamp, dets in self.dets.items():
-            if any(0 < stamp - t <= settle_ns for t in dropped):
+            self.assertIn(stamp, frames, f"the graph detected on frame {stamp}, the runner "
+                                         "did not process it")
+            if stamp not in self.floors:
+                continue  # this test node missed the blobs message: nothing to compare with
+            gap = floor_gap(self.floors[stamp], frames[stamp])
+            self.assertIsNotNone(gap, f"frame {stamp}: no floor from the graph or the runner")
+            if gap[0] > SAME_FLOOR_M or max(gap[1:]) > SAME_FLOOR_DEG:
+                diverged.append((stamp, gap))
                 continue
             graph = sorted((round(d.position.x, 3), round(d.position.y, 3))
                            for d in dets.detections)
@@ -161,9 +188,12 @@ class PipelineTest(unittest.TestCase):
             np.testing.assert_allclose(np.array(graph).reshape(-1, 2),
                                        np.array(mine).reshape(-1, 2), atol=2e-3)
             compared += 1
-        self.assertGreater(compared, 100)
-
-
+        rospy.loginfo("pipeline rostest: runner vs graph: %d frames compared, %d with another "
+                      "floor state, %d dropped", compared, len(diverged), len(dropped))
+        for stamp, gap in diverged:
+            self.assertLessEqual(gap[0], CLOSE_FLOOR_M, f"frame {stamp}: floor gap {gap}")
+            self.assertLessEqual(max(gap[1:]), CLOSE_FLOOR_DEG, f"frame {stamp}: floor gap {gap}")
+        self.assertGreaterEqual(compared, 0.4 * len(frames))
 
     def test_5_every_stage_reports_on_diagnostics(self):
         frames = len(self.gt)
