@@ -72,6 +72,17 @@ head_shoulders:
   # or an unusual pose costs HOG its margin, not the profile. 0.0 is the linear SVM's own
   # decision boundary, not a fitted value; .nan = off (default .nan).
   min_hog_margin_uncut: 0.0
+  # A person merged with what they sit on or lean against (a couch, a table) makes one wide
+  # blob whose top profile is the furniture's in the shoulder band. The profile is also
+  # measured around each peak of the blob's top contour, on the points within peak_window
+  # across of it, metres (default 0 = off; 0.40 here: half of max_shoulder_width). A peak
+  # must rise min_head_rise above the rest of its window outside the head, metres (default
+  # 0.15: an adult's shoulders are 0.25-0.30 m below the top of the head); contour bins
+  # peak_bin wide, metres (default 0.04); at most max_peaks per blob (default 3).
+  peak_window: 0.40
+  min_head_rise: 0.15
+  peak_bin: 0.04
+  max_peaks: 3
 # Graph only (the runner pairs by its --pair-tolerance): pdt's own topics (depth_metric,
 # blobs_accepted, blobs_rejected) share the depth image's stamp and are paired exactly; the
 # driver's colour image is the one captured nearest in time, at most rgb_max_offset from

@@ -225,6 +225,10 @@ PersonDetectorParams loadPersonDetectorParams(const ParamReader& r) {
   r.get("head_shoulders/enabled", hs.enabled);
   r.get("head_shoulders/max_depth", hs.max_depth);
   r.get("head_shoulders/min_hog_margin_uncut", hs.min_hog_margin_uncut);
+  r.get("head_shoulders/peak_window", hs.peak_window);
+  r.get("head_shoulders/min_head_rise", hs.min_head_rise);
+  r.get("head_shoulders/peak_bin", hs.peak_bin);
+  r.get("head_shoulders/max_peaks", hs.max_peaks);
   r.get("head_shoulders/head_band", hs.head_band);
   r.get("head_shoulders/shoulder_begin", hs.shoulder_begin);
   r.get("head_shoulders/shoulder_end", hs.shoulder_end);

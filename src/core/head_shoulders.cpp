@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 namespace pdt {
@@ -26,44 +27,46 @@ struct Band {
   }
 };
 
-}  // namespace
-
-HeadShouldersResult headShoulders(const cv::Mat& depth, const CameraIntrinsics& k,
-                                  const FloorEstimate& floor, const Blob& blob,
-                                  const HeadShouldersParams& p) {
-  HeadShouldersResult out;
-  if (!p.enabled || !(blob.centroid.z() > 0.0f) || blob.centroid.z() > p.max_depth) return out;
-  if (p.require_cut_bottom) {
-    const BorderContact edge = borderContact(depth, blob.bbox);
-    if (!edge.bottom || edge.top) return out;
-  }
-  const BlobAxes ax = blobAxes(floor);
-  const cv::Rect box = blob.bbox & cv::Rect(0, 0, depth.cols, depth.rows);
-  const float zlo = blob.depth_min - 0.05f, zhi = blob.depth_max + 0.05f;
-  const int s = std::max(1, p.stride);
+// The blob's sampled points: height along the up axis, position across, pixel, 3D point.
+struct Samples {
   std::vector<float> up, across;
   std::vector<cv::Point> px;
+  std::vector<Eigen::Vector3f> xyz;
+};
+
+Samples sampleBlob(const cv::Mat& depth, const CameraIntrinsics& k, const BlobAxes& ax,
+                   const Blob& blob, int s) {
+  Samples out;
+  const cv::Rect box = blob.bbox & cv::Rect(0, 0, depth.cols, depth.rows);
+  const float zlo = blob.depth_min - 0.05f, zhi = blob.depth_max + 0.05f;
   for (int v = box.y; v < box.y + box.height; v += s) {
     const float* row = depth.ptr<float>(v);
     for (int u = box.x; u < box.x + box.width; u += s) {
       const float z = row[u];
       if (!(z >= zlo && z <= zhi)) continue;  // NaN fails too
       const Eigen::Vector3f q = k.backProject(static_cast<float>(u), static_cast<float>(v), z);
-      up.push_back(ax.up.dot(q));
-      across.push_back(ax.across.dot(q));
-      px.emplace_back(u, v);
+      out.up.push_back(ax.up.dot(q));
+      out.across.push_back(ax.across.dot(q));
+      out.px.emplace_back(u, v);
+      out.xyz.push_back(q);
     }
   }
-  if (up.size() < static_cast<size_t>(2 * p.min_band_pixels)) return out;
-  std::vector<float> sorted_up = up;
-  const float top = quantileOf(sorted_up, 0.995f);  // robust to a few flying pixels
+  return out;
+}
+
+// The profile below `top` of the samples within `half_window` across of `centre` (all of
+// them when half_window is infinite).
+HeadShouldersResult profile(const Samples& sm, float top, float centre, float half_window,
+                            const BlobAxes& ax, const HeadShouldersParams& p, int s) {
+  HeadShouldersResult out;
   out.top_height = ax.has_floor ? top + ax.offset : std::nanf("");
   Band head, shoulders;
-  for (size_t i = 0; i < up.size(); ++i) {
-    const float below = top - up[i];
-    if (below >= 0.0f && below <= p.head_band) head.add(across[i], px[i].x, px[i].y);
+  for (size_t i = 0; i < sm.up.size(); ++i) {
+    if (std::abs(sm.across[i] - centre) > half_window) continue;
+    const float below = top - sm.up[i];
+    if (below >= 0.0f && below <= p.head_band) head.add(sm.across[i], sm.px[i].x, sm.px[i].y);
     if (below >= p.shoulder_begin && below <= p.shoulder_end) {
-      shoulders.add(across[i], px[i].x, px[i].y);
+      shoulders.add(sm.across[i], sm.px[i].x, sm.px[i].y);
     }
   }
   if (static_cast<int>(head.across.size()) < p.min_band_pixels ||
@@ -86,6 +89,103 @@ HeadShouldersResult headShoulders(const cv::Mat& depth, const CameraIntrinsics& 
                out.shoulder_width <= p.max_shoulder_width && out.ratio >= p.min_ratio &&
                out.head_offset <= p.max_head_offset &&
                !(out.top_height < p.min_top_height);  // NaN (no floor) passes
+  return out;
+}
+
+}  // namespace
+
+HeadShouldersResult headShoulders(const cv::Mat& depth, const CameraIntrinsics& k,
+                                  const FloorEstimate& floor, const Blob& blob,
+                                  const HeadShouldersParams& p) {
+  HeadShouldersResult out;
+  if (!p.enabled || !(blob.centroid.z() > 0.0f) || blob.centroid.z() > p.max_depth) return out;
+  if (p.require_cut_bottom) {
+    const BorderContact edge = borderContact(depth, blob.bbox);
+    if (!edge.bottom || edge.top) return out;
+  }
+  const BlobAxes ax = blobAxes(floor);
+  const int s = std::max(1, p.stride);
+  const Samples sm = sampleBlob(depth, k, ax, blob, s);
+  if (sm.up.size() < static_cast<size_t>(2 * p.min_band_pixels)) return out;
+  std::vector<float> sorted_up = sm.up;
+  const float top = quantileOf(sorted_up, 0.995f);  // robust to a few flying pixels
+  return profile(sm, top, 0.0f, std::numeric_limits<float>::infinity(), ax, p, s);
+}
+
+std::vector<HeadShouldersPeak> headShouldersPeaks(const cv::Mat& depth,
+                                                  const CameraIntrinsics& k,
+                                                  const FloorEstimate& floor, const Blob& blob,
+                                                  const HeadShouldersParams& p) {
+  std::vector<HeadShouldersPeak> out;
+  if (!p.enabled || !(p.peak_window > 0.0f) || !(blob.centroid.z() > 0.0f) ||
+      blob.centroid.z() > p.max_depth) {
+    return out;
+  }
+  const BlobAxes ax = blobAxes(floor);
+  const int s = std::max(1, p.stride);
+  const Samples sm = sampleBlob(depth, k, ax, blob, s);
+  if (sm.up.size() < static_cast<size_t>(2 * p.min_band_pixels)) return out;
+  // The top contour across the blob, in bins; the second-highest sample of a bin, so that
+  // one flying pixel does not make a peak.
+  const auto [lo_it, hi_it] = std::minmax_element(sm.across.begin(), sm.across.end());
+  const float lo = *lo_it, bin = p.peak_bin;
+  const int bins = static_cast<int>((*hi_it - lo) / bin) + 1;
+  if (bins > 4096) return out;  // a blob many metres wide: no person-sized structure left
+  std::vector<float> first(bins, -INFINITY), second(bins, -INFINITY);
+  for (size_t i = 0; i < sm.up.size(); ++i) {
+    const int b = static_cast<int>((sm.across[i] - lo) / bin);
+    if (sm.up[i] > first[b]) {
+      second[b] = first[b];
+      first[b] = sm.up[i];
+    } else if (sm.up[i] > second[b]) {
+      second[b] = sm.up[i];
+    }
+  }
+  std::vector<int> order(bins);
+  for (int b = 0; b < bins; ++b) order[b] = b;
+  std::sort(order.begin(), order.end(), [&](int a, int b) { return second[a] > second[b]; });
+  const int window_bins = static_cast<int>(p.peak_window / bin);
+  const int head_bins = static_cast<int>(0.5f * p.max_head_width / bin) + 1;
+  std::vector<int> peaks;
+  for (const int b : order) {
+    if (!std::isfinite(second[b]) || static_cast<int>(peaks.size()) == p.max_peaks) break;
+    if (std::any_of(peaks.begin(), peaks.end(),
+                    [&](int q) { return std::abs(q - b) <= window_bins; })) {
+      continue;
+    }
+    // A head rises above what is beside it within the window (the shoulders, a couch's
+    // back): a flat top (a shelf, a table, a wall) has no peak.
+    float beside = -INFINITY;
+    for (int d = head_bins; d <= window_bins; ++d) {
+      if (b - d >= 0) beside = std::max(beside, second[b - d]);
+      if (b + d < bins) beside = std::max(beside, second[b + d]);
+    }
+    if (!(second[b] - beside >= p.min_head_rise)) continue;
+    peaks.push_back(b);
+    const float centre = lo + (static_cast<float>(b) + 0.5f) * bin;
+    HeadShouldersPeak peak;
+    peak.profile = profile(sm, second[b], centre, p.peak_window, ax, p, s);
+    // A top cut by the image's edge is the edge, not a head.
+    if (!peak.profile.person || borderContact(depth, peak.profile.head_box).top) continue;
+    // The upper body's points: the position of the person, not of what the blob merged.
+    Eigen::Vector3f sum = Eigen::Vector3f::Zero();
+    int n = 0, umin = depth.cols, umax = -1, vmin = depth.rows, vmax = -1;
+    for (size_t i = 0; i < sm.up.size(); ++i) {
+      if (std::abs(sm.across[i] - centre) > p.peak_window) continue;
+      if (second[b] - sm.up[i] > p.shoulder_end) continue;
+      sum += sm.xyz[i];
+      ++n;
+      umin = std::min(umin, sm.px[i].x);
+      umax = std::max(umax, sm.px[i].x);
+      vmin = std::min(vmin, sm.px[i].y);
+      vmax = std::max(vmax, sm.px[i].y);
+    }
+    if (n == 0) continue;
+    peak.centroid = sum / static_cast<float>(n);
+    peak.box = cv::Rect(umin, vmin, umax - umin + s, vmax - vmin + s);
+    peak.width = 2.0f * p.peak_window;
+    out.push_back(peak);
+  }
   return out;
 }
 

@@ -260,6 +260,21 @@ void PersonDetector::headShouldersLayer(const cv::Mat& depth, const CameraIntrin
   for (const RejectedBlob& r : out.blobs.rejected) {
     if (r.reason != BlobRejection::kTooFar) look(r.blob, -1);
   }
+  // A person merged with what they sit on or lean against: a head at a peak of the blob.
+  const auto lookPeaks = [&](const Blob& b, int index) {
+    for (const HeadShouldersPeak& hp : headShouldersPeaks(depth, k, out.floor, b, p)) {
+      found.push_back(makeDetection(DetectorLayer::kHeadShoulders, hp.profile.ratio,
+                                    hp.centroid, hp.box, index));
+      found.back().extent = BodyExtent::kUpperBody;
+      found.back().size = BodySize{hp.width, NAN};
+    }
+  };
+  for (size_t i = 0; i < out.blobs.accepted.size(); ++i) {
+    if (!out.hog[i].person) lookPeaks(out.blobs.accepted[i], static_cast<int>(i));
+  }
+  for (const RejectedBlob& r : out.blobs.rejected) {
+    if (mayHidePerson(r.reason)) lookPeaks(r.blob, -1);
+  }
 }
 
 HogHit PersonDetector::classifyBlob(const cv::Mat& bgr, const cv::Mat& depth,

@@ -38,12 +38,15 @@ pdt::PersonDetectorParams withModel(pdt::HogModel model) {
   return p;
 }
 
-// Detections within 0.3 m of one of the five people; any other is a failure.
+// Detections within 0.3 m of one of the five people, across and along the optical axis
+// (as pdt_eval/camera.py matches real frames); any other is a failure. Height is not
+// compared: an upper-body detection (Haar, head-and-shoulders) sits at the chest, the truth
+// at the whole body's centroid.
 int peopleFound(const pdt::PersonDetectionResult& res) {
   int matched = 0;
   for (const auto& d : res.persons) {
     const bool near_truth = std::any_of(kFivePeople.begin(), kFivePeople.end(), [&](auto& t) {
-      return (d.position_camera - t).norm() <= 0.3f;
+      return std::hypot(d.position_camera.x() - t.x(), d.position_camera.z() - t.z()) <= 0.3f;
     });
     EXPECT_TRUE(near_truth) << "false positive at " << d.position_camera.transpose();
     matched += near_truth;
@@ -154,6 +157,9 @@ TEST_F(RealFrames, ProfileBackedByHogMarginUnderAWrongPrior) {
     p.use_haar = false;
     p.unverified_floor_retry = false;
     p.head_shoulders.min_hog_margin_uncut = min_margin;
+    // The contour-peak profile finds 3 of them with no HOG margin at all; this test is of
+    // the HOG-backed rule alone.
+    p.head_shoulders.peak_window = 0.0f;
     pdt::PersonDetector det(p);
     const auto res = run(det);
     return peopleFound(res);

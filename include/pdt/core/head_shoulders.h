@@ -12,6 +12,7 @@
 #pragma once
 
 #include <cmath>
+#include <vector>
 
 #include <opencv2/core.hpp>
 
@@ -47,6 +48,17 @@ struct HeadShouldersParams {
   // SVM's own decision boundary. NaN = never (default NaN: the profile alone, cut bodies
   // only).
   float min_hog_margin_uncut = std::nanf("");
+  // Heads inside a blob that also holds what the person touches (a couch a seated person
+  // leans on, a table): the profile is also measured around each peak of the blob's top
+  // contour, on the points within peak_window across of it (m; default 0 = off; half the
+  // widest shoulders, max_shoulder_width / 2, is the natural value). A peak must rise at
+  // least min_head_rise (m, default 0.15: the shoulders are 0.25-0.30 below the top of the
+  // head) above the rest of its window outside the head; contour bins are peak_bin wide (m,
+  // default 0.04), at most max_peaks peaks per blob (default 3).
+  float peak_window = 0.0f;
+  float min_head_rise = 0.15f;
+  float peak_bin = 0.04f;
+  int max_peaks = 3;
 };
 
 struct HeadShouldersResult {
@@ -65,5 +77,19 @@ struct HeadShouldersResult {
 HeadShouldersResult headShoulders(const cv::Mat& depth, const CameraIntrinsics& k,
                                   const FloorEstimate& floor, const Blob& blob,
                                   const HeadShouldersParams& params);
+
+// A person found at a peak of a merged blob's top contour (peak_window above).
+struct HeadShouldersPeak {
+  HeadShouldersResult profile;
+  Eigen::Vector3f centroid = Eigen::Vector3f::Zero();  // camera frame, m: the upper body's
+  cv::Rect box;                                        // pixels of the upper body
+  float width = 0.0f;                                  // m: the window's width
+};
+
+// The persons at the peaks of `blob`'s top contour (empty when peak_window is 0).
+std::vector<HeadShouldersPeak> headShouldersPeaks(const cv::Mat& depth,
+                                                  const CameraIntrinsics& k,
+                                                  const FloorEstimate& floor, const Blob& blob,
+                                                  const HeadShouldersParams& params);
 
 }  // namespace pdt
