@@ -229,6 +229,9 @@ PersonDetectorParams loadPersonDetectorParams(const ParamReader& r) {
   r.get("head_shoulders/min_head_rise", hs.min_head_rise);
   r.get("head_shoulders/peak_bin", hs.peak_bin);
   r.get("head_shoulders/max_peaks", hs.max_peaks);
+  if (hs.peak_window > 0.0f && !(hs.peak_bin > 0.0f)) {
+    throw std::invalid_argument("head_shoulders/peak_bin must be > 0 when peak_window is set");
+  }
   r.get("head_shoulders/head_band", hs.head_band);
   r.get("head_shoulders/shoulder_begin", hs.shoulder_begin);
   r.get("head_shoulders/shoulder_end", hs.shoulder_end);

@@ -117,8 +117,8 @@ std::vector<HeadShouldersPeak> headShouldersPeaks(const cv::Mat& depth,
                                                   const FloorEstimate& floor, const Blob& blob,
                                                   const HeadShouldersParams& p) {
   std::vector<HeadShouldersPeak> out;
-  if (!p.enabled || !(p.peak_window > 0.0f) || !(blob.centroid.z() > 0.0f) ||
-      blob.centroid.z() > p.max_depth) {
+  if (!p.enabled || !(p.peak_window > 0.0f) || !(p.peak_bin > 0.0f) ||
+      !(blob.centroid.z() > 0.0f) || blob.centroid.z() > p.max_depth) {
     return out;
   }
   const BlobAxes ax = blobAxes(floor);
@@ -183,7 +183,6 @@ std::vector<HeadShouldersPeak> headShouldersPeaks(const cv::Mat& depth,
     if (n == 0) continue;
     peak.centroid = sum / static_cast<float>(n);
     peak.box = cv::Rect(umin, vmin, umax - umin + s, vmax - vmin + s);
-    peak.width = 2.0f * p.peak_window;
     out.push_back(peak);
   }
   return out;

@@ -266,7 +266,7 @@ void PersonDetector::headShouldersLayer(const cv::Mat& depth, const CameraIntrin
       found.push_back(makeDetection(DetectorLayer::kHeadShoulders, hp.profile.ratio,
                                     hp.centroid, hp.box, index));
       found.back().extent = BodyExtent::kUpperBody;
-      found.back().size = BodySize{hp.width, NAN};
+      found.back().size = BodySize{hp.profile.shoulder_width, NAN};  // not the furniture's
     }
   };
   for (size_t i = 0; i < out.blobs.accepted.size(); ++i) {

@@ -2,6 +2,12 @@
 // image is found with and without a floor; furniture and poles of similar size are not.
 #include <gtest/gtest.h>
 
+#include <cstdio>
+#include <fstream>
+#include <stdexcept>
+
+#include "pdt/config/param_reader.h"
+#include "pdt/config/pipeline_config.h"
 #include "pdt/core/head_shoulders.h"
 #include "pdt/core/segmentation.h"
 #include "shipped_config.h"
@@ -166,6 +172,13 @@ TEST(HeadShoulders, FlatTopsHaveNoPeakPerson) {
                                << peaks.front().profile.head_width << " top "
                                << peaks.front().profile.top_height;
   }
+}
+
+TEST(HeadShoulders, ZeroContourBinIsAConfigurationError) {
+  const std::string path = ::testing::TempDir() + "pdt_peak_bin.yaml";
+  std::ofstream(path) << "head_shoulders:\n  peak_window: 0.4\n  peak_bin: 0.0\n";
+  EXPECT_THROW(pdt::loadPersonDetectorParams(pdt::YamlParams({path})), std::invalid_argument);
+  std::remove(path.c_str());
 }
 
 }  // namespace

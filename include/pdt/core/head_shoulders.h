@@ -83,7 +83,6 @@ struct HeadShouldersPeak {
   HeadShouldersResult profile;
   Eigen::Vector3f centroid = Eigen::Vector3f::Zero();  // camera frame, m: the upper body's
   cv::Rect box;                                        // pixels of the upper body
-  float width = 0.0f;                                  // m: the window's width
 };
 
 // The persons at the peaks of `blob`'s top contour (empty when peak_window is 0).
