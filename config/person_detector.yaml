@@ -78,7 +78,10 @@ head_shoulders:
   # across of it, metres (default 0 = off; 0.40 here: half of max_shoulder_width). A peak
   # must rise min_head_rise above the rest of its window outside the head, metres (default
   # 0.15: an adult's shoulders are 0.25-0.30 m below the top of the head); contour bins
-  # peak_bin wide, metres (default 0.04); at most max_peaks per blob (default 3).
+  # peak_bin wide, metres (default 0.04, must be > 0); at most max_peaks per blob (default
+  # 3). A peak at the image's top edge is the edge, not a head. It needs no HOG margin: a
+  # head-sized object 0.15 m above furniture at the same depth would pass. The detection
+  # sits at the upper body's points and carries the measured shoulder width.
   peak_window: 0.40
   min_head_rise: 0.15
   peak_bin: 0.04
