@@ -72,9 +72,7 @@ floor:
   ransac_iterations: 300
   # The filtered camera height, pitch and roll (src/core/floor_tracker.cpp: a Kalman filter
   # with a chi-square gate). When the prior and the fitted floor disagree beyond both noises,
-  # the fit wins and a throttled warning gives the difference; through frames without a fit
-  # such an estimate is held only once a second fit has agreed with it (one stray fit on a
-  # sloped surface far away must not replace a right prior for hold_time).
+  # the fit wins and a throttled warning gives the difference.
   tracking:
     # Trust in the prior, 1 sigma: metres (default 0.05) and degrees (default 3).
     prior_sigma_height: 0.05

@@ -65,7 +65,6 @@ void FloorTracker::startFrom(const Vec3& x, const Mat3& P, FloorTrackSource sour
   P_ = P;
   initialised_ = true;
   from_fits_ = source == FloorTrackSource::kFitted;
-  confirmed_ = true;
   rejected_in_row_ = 0;
   if (from_fits_) last_fit_stamp_ = stamp;
 }
@@ -113,7 +112,6 @@ const FloorTrackStatus& FloorTracker::update(double stamp, const std::optional<F
       // outright rather than being averaged with a wrong prior.
       if (chi2(z - x_, P_ + R_) > params_.gate_chi2) {
         startFrom(z, R_, FloorTrackSource::kFitted, stamp);
-        confirmed_ = false;  // one fit against the prior: held only once another agrees
       } else {
         const Mat3 K = P_ * (P_ + R_).inverse();
         x_ += K * (z - x_);
@@ -127,7 +125,6 @@ const FloorTrackStatus& FloorTracker::update(double stamp, const std::optional<F
       x_ += K * (z - x_);
       P_ = (Mat3::Identity() - K) * P_;
       rejected_in_row_ = 0;
-      confirmed_ = true;
       status_.fit_used = true;
     } else {
       const bool agrees = rejected_in_row_ > 0 &&
@@ -146,10 +143,7 @@ const FloorTrackStatus& FloorTracker::update(double stamp, const std::optional<F
       ++status_.fits;
     }
   }
-  // A lone fit that overruled the prior (a slant across objects, a far sloped surface) is
-  // not held: without a second fit agreeing with it, the prior is back on the next frame.
-  if (from_fits_ && !status_.fit_used && prior_ &&
-      (!confirmed_ || stamp - last_fit_stamp_ > params_.hold_time)) {
+  if (from_fits_ && !status_.fit_used && prior_ && stamp - last_fit_stamp_ > params_.hold_time) {
     startFrom(*prior_, P0_, FloorTrackSource::kPrior, stamp);
   }
   status_.source = status_.fit_used ? FloorTrackSource::kFitted

@@ -44,35 +44,6 @@ TEST(FloorTracker, WrongPriorIsOverruledOnTheFirstFit) {
       << pdt::describeFloorVsPrior(st);
 }
 
-// SYNTHETIC robot_following once had this: the floor out of view behind a close person,
-// one RANSAC fit on a far sloped surface (2.47 m, 22.7 deg against a right prior of 1.45 m,
-// 2 deg) and no fit after it. Holding that fit for hold_time lost the person for 10 s.
-TEST(FloorTracker, OneStrayFitIsNotHeldOverARightPrior) {
-  pdt::FloorTracker t;
-  const pdt::FloorPlane prior = plane(1.45f, 2.0f);
-  auto st = t.update(0.0, prior, std::nullopt);
-  EXPECT_EQ(st.source, pdt::FloorTrackSource::kPrior);
-  st = t.update(0.5, prior, plane(2.47f, 22.7f));
-  EXPECT_EQ(st.source, pdt::FloorTrackSource::kFitted);  // this frame's own fit
-  for (int i = 1; i <= 20; ++i) {
-    st = t.update(0.5 + i / 15.0, prior, std::nullopt);
-    EXPECT_EQ(st.source, pdt::FloorTrackSource::kPrior) << i;
-    EXPECT_NEAR(st.pose.height, 1.45f, 1e-4f) << i;
-  }
-}
-
-TEST(FloorTracker, AWrongPriorOverruledByAgreeingFitsIsHeld) {
-  pdt::FloorTracker t;
-  const pdt::FloorPlane prior = plane(1.10f, 10.0f);
-  t.update(0.0, prior, plane(1.27f, 4.4f));
-  t.update(1 / 15.0, prior, plane(1.275f, 4.5f));
-  for (int i = 2; i < 30; ++i) {
-    const auto& st = t.update(i / 15.0, prior, std::nullopt);
-    EXPECT_EQ(st.source, pdt::FloorTrackSource::kHeld) << i;
-    EXPECT_NEAR(st.pose.height, 1.27f, 0.01f) << i;
-  }
-}
-
 TEST(FloorTracker, AgreeingFitsRefineThePriorAndShrinkTheUncertainty) {
   pdt::FloorTracker t;
   std::mt19937 rng(3);
@@ -109,13 +80,11 @@ TEST(FloorTracker, NoFloorHoldsTheLastEstimateThenFallsBackToThePrior) {
   pdt::FloorTrackerParams p;
   p.hold_time = 2.0;
   pdt::FloorTracker t(p);
-  // Two agreeing fits: a confirmed estimate (one alone is not held, see above).
   t.update(0.0, plane(1.1f, 10.0f), plane(1.4f, 15.0f));
-  const float fitted_sigma = t.update(0.1, plane(1.1f, 10.0f), plane(1.4f, 15.0f)).sigma.x();
   auto st = t.update(1.5, plane(1.1f, 10.0f), std::nullopt);
   EXPECT_EQ(st.source, pdt::FloorTrackSource::kHeld);
   EXPECT_NEAR(st.pose.height, 1.4f, 1e-4f);
-  EXPECT_GT(st.sigma.x(), fitted_sigma + 0.002f);  // grew while unobserved
+  EXPECT_GT(st.sigma.x(), 0.02f);  // grew while unobserved
   st = t.update(2.5, plane(1.1f, 10.0f), std::nullopt);
   EXPECT_EQ(st.source, pdt::FloorTrackSource::kPrior);
   EXPECT_NEAR(st.pose.height, 1.1f, 1e-4f);

@@ -14,10 +14,7 @@
 //   x += K (z - x);  P = (I - K) P
 // A fit whose innovation fails the chi-square gate is an outlier (a table top, a couch seat),
 // unless `reinit_after` such fits in a row agree with each other: then the floor has moved
-// (or the prior was wrong) and the state restarts at the fit. The first fit against the
-// prior wins outright when they disagree (a wrong mounting must not cost frames), but it is
-// held through frames without a fit only once a second fit has agreed with it: one stray
-// fit (a slant across objects) must not replace a right prior for hold_time.
+// (or the prior was wrong) and the state restarts at the fit.
 #pragma once
 
 #include <Eigen/Core>
@@ -112,9 +109,6 @@ class FloorTracker {
   std::optional<Vec3> prior_;
   bool initialised_ = false;
   bool from_fits_ = false;  // the state came from fits (not the prior alone)
-  // False while the state rests on one fit that overruled the prior and no other fit has
-  // agreed with it yet: such a state is not held when the next frame has no fit.
-  bool confirmed_ = true;
   double last_stamp_ = 0.0;
   double last_fit_stamp_ = 0.0;
   int rejected_in_row_ = 0;
