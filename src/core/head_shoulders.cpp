@@ -27,11 +27,10 @@ struct Band {
   }
 };
 
-// The blob's sampled points: height along the up axis, position across, pixel, 3D point.
+// The blob's sampled points: height along the up axis, position across, pixel.
 struct Samples {
   std::vector<float> up, across;
   std::vector<cv::Point> px;
-  std::vector<Eigen::Vector3f> xyz;
 };
 
 Samples sampleBlob(const cv::Mat& depth, const CameraIntrinsics& k, const BlobAxes& ax,
@@ -48,7 +47,6 @@ Samples sampleBlob(const cv::Mat& depth, const CameraIntrinsics& k, const BlobAx
       out.up.push_back(ax.up.dot(q));
       out.across.push_back(ax.across.dot(q));
       out.px.emplace_back(u, v);
-      out.xyz.push_back(q);
     }
   }
   return out;
@@ -173,7 +171,9 @@ std::vector<HeadShouldersPeak> headShouldersPeaks(const cv::Mat& depth,
     for (size_t i = 0; i < sm.up.size(); ++i) {
       if (std::abs(sm.across[i] - centre) > p.peak_window) continue;
       if (second[b] - sm.up[i] > p.shoulder_end) continue;
-      sum += sm.xyz[i];
+      const cv::Point& q = sm.px[i];
+      sum += k.backProject(static_cast<float>(q.x), static_cast<float>(q.y),
+                           depth.at<float>(q.y, q.x));
       ++n;
       umin = std::min(umin, sm.px[i].x);
       umax = std::max(umax, sm.px[i].x);
