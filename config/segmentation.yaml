@@ -38,6 +38,12 @@ robust:
   # (default 0.03).
   edge_k: 3.0
   edge_c: 0.03
+  # Pixels up to this many working pixels apart with only pixels without a depth reading
+  # between them are neighbours too, by the same test (default 0 = off; 1 here). A sensor
+  # that returns no reading says nothing about what is there: a line of dropout across a
+  # chin, a dark belt or an IR-absorbing stripe must not cut a body in two. A shadow at a
+  # depth edge still separates, since the depths on its two sides differ.
+  bridge_invalid: 1
   # Points lower than floor_margin + floor_sigmas * sigma_z(d) above the floor are floor
   # (defaults 0.05 m and 2).
   floor_margin: 0.05
@@ -58,11 +64,14 @@ floor:
   # false, the prior alone is the floor.
   estimate: true
   # Plausible floors: normal within max_tilt_deg of the camera's -y axis, degrees (default
-  # 40), camera min_camera_height..max_camera_height above it, metres (defaults 0.2, 2.5),
-  # supported by at least min_inliers sampled points (default 120).
+  # 40), camera min_camera_height..max_camera_height above it, metres (defaults 0.2, 2.5;
+  # 2.0 here: the tallest domestic robots carry their head camera at 1.6-1.8 m, so a plane
+  # 2 m or more below the camera is a slant across objects, such as the 2.47 m / 22.7 deg
+  # fit on a far sloped surface in SYNTHETIC robot_following), supported by at least
+  # min_inliers sampled points (default 120).
   max_tilt_deg: 40.0
   min_camera_height: 0.2
-  max_camera_height: 2.5
+  max_camera_height: 2.0
   min_inliers: 120
   # Nothing solid lies below a floor: a fit with more sampled points beneath it than this
   # fraction of its inliers is a table top, a seat or a slant across objects, and is
@@ -72,7 +81,10 @@ floor:
   ransac_iterations: 300
   # The filtered camera height, pitch and roll (src/core/floor_tracker.cpp: a Kalman filter
   # with a chi-square gate). When the prior and the fitted floor disagree beyond both noises,
-  # the fit wins and a throttled warning gives the difference.
+  # the fit wins and a throttled warning gives the difference. Through frames without a fit,
+  # such an estimate is held against a tf prior only once a second fit has agreed with it (a
+  # stray fit must not replace the robot's own tf for hold_time); against camera.yaml's
+  # mounting (no tf), one fit is held.
   tracking:
     # Trust in the prior, 1 sigma: metres (default 0.05) and degrees (default 3).
     prior_sigma_height: 0.05

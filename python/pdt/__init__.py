@@ -76,7 +76,9 @@ class PersonDetector:
         bgr: HxWx3 uint8 (BGR order). depth: HxW uint16 millimetres or float32 metres
         (0 / NaN = no reading). camera: None = camera.yaml's fallback intrinsics scaled to the
         image. mounting: "config" = camera.yaml's mounting (what pdt_offline uses on a bag
-        without tf), a Mounting, or None for no prior (the floor from the depth image alone).
+        without tf), a Mounting (the robot's measured mounting, as tf gives it: one stray
+        floor fit that disagrees with it is not held through frames without a fit), or None
+        for no prior (the floor from the depth image alone).
         stamp: seconds, increasing (None: 1/30 s after the previous frame); it paces the
         floor tracker. explain: also measure each blob's head-and-shoulders profile
         (Detections.blobs[i].head_shoulders; about 10 % more time per call)."""

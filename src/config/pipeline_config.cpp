@@ -65,6 +65,11 @@ SegmentationParams loadSegmentationParams(const ParamReader& r) {
   r.get("robust/max_depth", p.robust.max_depth);
   r.get("robust/edge_k", p.robust.edge_k);
   r.get("robust/edge_c", p.robust.edge_c);
+  r.get("robust/bridge_invalid", p.robust.bridge_invalid);
+  if (p.robust.bridge_invalid < 0 || p.robust.bridge_invalid > 8) {
+    throw std::invalid_argument("segmentation robust/bridge_invalid must be 0..8 working "
+                                "pixels, not " + std::to_string(p.robust.bridge_invalid));
+  }
   r.get("robust/floor_margin", p.robust.floor_margin);
   r.get("robust/floor_sigmas", p.robust.floor_sigmas);
   r.get("robust/walls/enabled", p.robust.walls.enabled);

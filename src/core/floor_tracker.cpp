@@ -65,6 +65,7 @@ void FloorTracker::startFrom(const Vec3& x, const Mat3& P, FloorTrackSource sour
   P_ = P;
   initialised_ = true;
   from_fits_ = source == FloorTrackSource::kFitted;
+  lone_fit_ = false;
   rejected_in_row_ = 0;
   if (from_fits_) last_fit_stamp_ = stamp;
 }
@@ -79,7 +80,8 @@ void FloorTracker::comparePrior() {
 }
 
 const FloorTrackStatus& FloorTracker::update(double stamp, const std::optional<FloorPlane>& prior,
-                                             const std::optional<FloorPlane>& fit) {
+                                             const std::optional<FloorPlane>& fit,
+                                             PriorKind kind) {
   const int fits = status_.fits;
   status_ = FloorTrackStatus{};
   status_.fits = fits;
@@ -112,6 +114,8 @@ const FloorTrackStatus& FloorTracker::update(double stamp, const std::optional<F
       // outright rather than being averaged with a wrong prior.
       if (chi2(z - x_, P_ + R_) > params_.gate_chi2) {
         startFrom(z, R_, FloorTrackSource::kFitted, stamp);
+        // Against tf one fit is not enough to hold; against camera.yaml's guess it is.
+        lone_fit_ = kind == PriorKind::kMeasured;
       } else {
         const Mat3 K = P_ * (P_ + R_).inverse();
         x_ += K * (z - x_);
@@ -125,6 +129,7 @@ const FloorTrackStatus& FloorTracker::update(double stamp, const std::optional<F
       x_ += K * (z - x_);
       P_ = (Mat3::Identity() - K) * P_;
       rejected_in_row_ = 0;
+      lone_fit_ = false;
       status_.fit_used = true;
     } else {
       const bool agrees = rejected_in_row_ > 0 &&
@@ -143,7 +148,11 @@ const FloorTrackStatus& FloorTracker::update(double stamp, const std::optional<F
       ++status_.fits;
     }
   }
-  if (from_fits_ && !status_.fit_used && prior_ && stamp - last_fit_stamp_ > params_.hold_time) {
+  // A lone fit that overruled a tf prior is not held: the prior is back on the next frame
+  // without a fit. (One taken against camera.yaml stays when a tf arrives later: dropping it
+  // then moves every track's ground point at once, measured in rostest graph_faults.)
+  if (from_fits_ && !status_.fit_used && prior_ &&
+      (lone_fit_ || stamp - last_fit_stamp_ > params_.hold_time)) {
     startFrom(*prior_, P0_, FloorTrackSource::kPrior, stamp);
   }
   status_.source = status_.fit_used ? FloorTrackSource::kFitted

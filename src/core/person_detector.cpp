@@ -322,10 +322,12 @@ std::vector<PersonDetection> PersonDetector::suppress(std::vector<PersonDetectio
 
 PersonDetectionResult PersonDetector::detect(
     const cv::Mat& bgr, const cv::Mat& depth, const CameraIntrinsics& k,
-    const std::optional<Eigen::Isometry3f>& T_base_camera, uint64_t frame_id, double stamp) {
+    const std::optional<Eigen::Isometry3f>& T_base_camera, uint64_t frame_id, double stamp,
+    PriorKind prior_kind) {
   checkImages(bgr, depth);
   const auto t_start = Clock::now();
-  segmentDepth(depth, k, params_.segmentation, T_base_camera, floor_tracker_, stamp, seg_);
+  segmentDepth(depth, k, params_.segmentation, T_base_camera, floor_tracker_, stamp, seg_,
+               prior_kind);
   const double t_seg = msSince(t_start);
   const auto t0 = Clock::now();
   BlobFilterResult blobs = filterBlobs(seg_, params_.filter);

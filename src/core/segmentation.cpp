@@ -102,6 +102,22 @@ void segmentRobust(const SegmentationParams& params, SegmentationResult& out) {
     const float zm = 0.5f * (za + zb);
     return std::abs(za - zb) <= rp.edge_k * depthSigma(zm) + rp.edge_c;
   };
+  const auto invalid = [&](int r, int c) { return !(pts.ptr<cv::Vec3f>(r)[c][2] > 0.0f); };
+  // The nearest kept pixel left of / above (r, c) across at most bridge_invalid pixels that
+  // have no depth reading; -1 when there is none.
+  const int gap = std::max(0, rp.bridge_invalid);
+  const auto bridgeLeft = [&](int r, int c) {
+    for (int g = 1; g <= gap && c - g - 1 >= 0 && invalid(r, c - g); ++g) {
+      if (keep.ptr<uchar>(r)[c - g - 1]) return c - g - 1;
+    }
+    return -1;
+  };
+  const auto bridgeUp = [&](int r, int c) {
+    for (int g = 1; g <= gap && r - g - 1 >= 0 && invalid(r - g, c); ++g) {
+      if (keep.ptr<uchar>(r - g - 1)[c]) return r - g - 1;
+    }
+    return -1;
+  };
   for (int r = 0; r < rows; ++r) {
     const cv::Vec3f* row = pts.ptr<cv::Vec3f>(r);
     const cv::Vec3f* above = r > 0 ? pts.ptr<cv::Vec3f>(r - 1) : nullptr;
@@ -110,8 +126,20 @@ void segmentRobust(const SegmentationParams& params, SegmentationResult& out) {
     for (int c = 0; c < cols; ++c) {
       if (!k[c]) continue;
       const int i = r * cols + c;
-      if (c > 0 && k[c - 1] && close(row[c][2], row[c - 1][2])) unite(parent, i, i - 1);
-      if (above && ka[c] && close(row[c][2], above[c][2])) unite(parent, i, i - cols);
+      if (c > 0 && k[c - 1]) {
+        if (close(row[c][2], row[c - 1][2])) unite(parent, i, i - 1);
+      } else if (gap > 0) {
+        const int cl = bridgeLeft(r, c);
+        if (cl >= 0 && close(row[c][2], row[cl][2])) unite(parent, i, r * cols + cl);
+      }
+      if (above && ka[c]) {
+        if (close(row[c][2], above[c][2])) unite(parent, i, i - cols);
+      } else if (gap > 0) {
+        const int ru = bridgeUp(r, c);
+        if (ru >= 0 && close(row[c][2], pts.ptr<cv::Vec3f>(ru)[c][2])) {
+          unite(parent, i, ru * cols + c);
+        }
+      }
     }
   }
   out.labels.create(pts.size(), CV_32SC1);
@@ -155,7 +183,7 @@ int workingStride(const SegmentationParams& params, int width) {
 void segmentDepth(const cv::Mat& depth, const CameraIntrinsics& intrinsics,
                   const SegmentationParams& given,
                   const std::optional<Eigen::Isometry3f>& T_base_camera, FloorTracker& tracker,
-                  double stamp, SegmentationResult& out) {
+                  double stamp, SegmentationResult& out, PriorKind prior_kind) {
   SegmentationParams params = given;
   params.downsample = workingStride(given, depth.cols);
   validate(depth, params);
@@ -172,7 +200,7 @@ void segmentDepth(const cv::Mat& depth, const CameraIntrinsics& intrinsics,
       inliers = f->inliers;
     }
   }
-  out.floor_status = tracker.update(stamp, prior, fit);
+  out.floor_status = tracker.update(stamp, prior, fit, prior_kind);
   out.floor = floorEstimateFrom(out.floor_status, inliers);
   out.floor_pixels = 0;
   out.wall_pixels = 0;

@@ -73,8 +73,10 @@ class SegmentationNodelet : public nodelet::Nodelet {
     const DepthView raw = depthView(msg);
     toMetricDepth(raw.image->image, raw.encoding, camera_.depthRange(), metric_);
     const CameraIntrinsics k = camera_.intrinsics(msg->width, msg->height);
-    segmentDepth(metric_, k, params_, camera_.mounting(msg->header), tracker_,
-                 msg->header.stamp.toSec(), seg_);
+    PriorKind prior_kind{};
+    const std::optional<Eigen::Isometry3f> prior = camera_.mounting(msg->header, &prior_kind);
+    segmentDepth(metric_, k, params_, prior, tracker_, msg->header.stamp.toSec(), seg_,
+                 prior_kind);
     reportFloor(msg->header);
 
     auto blobs = boost::make_shared<DepthBlobArray>();

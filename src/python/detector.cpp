@@ -78,6 +78,9 @@ class Detector {
     }
     const CameraIntrinsics k = intrinsics(camera, depth_view);
     const std::optional<Eigen::Isometry3f> prior = mountingPrior(mounting);
+    // A Mounting is the robot's own (tf); "config" is camera.yaml's guess (FloorTracker).
+    const PriorKind kind =
+        py::isinstance<Mounting>(mounting) ? PriorKind::kMeasured : PriorKind::kConfigured;
     FrameResult out;
     {
       py::gil_scoped_release unlocked;  // other Python threads run while we detect
@@ -89,7 +92,7 @@ class Detector {
                                     std::to_string(last_stamp_) + " s");
       }
       toMetricDepth(depth_view, encoding, config_.depth_range, depth_m_);
-      PersonDetectionResult r = detector_->detect(bgr_view, depth_m_, k, prior, frame_, t);
+      PersonDetectionResult r = detector_->detect(bgr_view, depth_m_, k, prior, frame_, t, kind);
       has_stamp_ = true;
       last_stamp_ = t;
       out.persons = std::move(r.persons);

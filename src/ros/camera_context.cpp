@@ -84,7 +84,9 @@ void CameraContext::addStatus(diagnostic_updater::DiagnosticStatusWrapper& d) {
   }
 }
 
-std::optional<Eigen::Isometry3f> CameraContext::mounting(const std_msgs::Header& header) {
+std::optional<Eigen::Isometry3f> CameraContext::mounting(const std_msgs::Header& header,
+                                                        PriorKind* kind) {
+  if (kind) *kind = PriorKind::kConfigured;
   const auto note = [this](const std::string& source, bool fallback) {
     std::lock_guard<std::mutex> lock(mutex_);
     mounting_source_ = source;
@@ -100,6 +102,7 @@ std::optional<Eigen::Isometry3f> CameraContext::mounting(const std_msgs::Header&
       // and does not fail when tf_static arrived after the first image.
       const auto tf = tf_buffer_->lookupTransform(config_.base_frame, header.frame_id, ros::Time(0));
       note("tf", false);
+      if (kind) *kind = PriorKind::kMeasured;
       return tf2::transformToEigen(tf).cast<float>();
     } catch (const std::exception& e) {
       ROS_WARN_THROTTLE(10.0, "[%s] no tf %s <- %s (%s); using the configured mounting",

@@ -162,7 +162,10 @@ std::optional<FrameOutput> Pipeline::process(const RgbdFrame& frame, const Odome
                      out.detections);
   };
   if (detector_) {
-    const PersonDetectionResult res = detector_->detect(bgr_, depth_m_, k, mount, index, dm.header.stamp.toSec());
+    const PriorKind prior_kind = out.mounting == "tf" ? PriorKind::kMeasured
+                                                      : PriorKind::kConfigured;
+    const PersonDetectionResult res =
+        detector_->detect(bgr_, depth_m_, k, mount, index, dm.header.stamp.toSec(), prior_kind);
     view(res.T_base_camera);
     rec.n_blobs = static_cast<int>(res.blobs.accepted.size() + res.blobs.rejected.size());
     rec.n_accepted = static_cast<int>(res.blobs.accepted.size());

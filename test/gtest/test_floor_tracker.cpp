@@ -44,6 +44,52 @@ TEST(FloorTracker, WrongPriorIsOverruledOnTheFirstFit) {
       << pdt::describeFloorVsPrior(st);
 }
 
+// SYNTHETIC robot_following once had this: the floor out of view behind a close person,
+// one RANSAC fit on a far sloped surface (2.47 m, 22.7 deg against the robot's right tf of
+// 1.45 m, 2 deg) and no fit after it. Holding that fit for hold_time lost the person for 10 s.
+TEST(FloorTracker, OneStrayFitIsNotHeldOverAMeasuredPrior) {
+  pdt::FloorTracker t;
+  const pdt::FloorPlane tf = plane(1.45f, 2.0f);
+  const auto measured = pdt::PriorKind::kMeasured;
+  auto st = t.update(0.0, tf, std::nullopt, measured);
+  EXPECT_EQ(st.source, pdt::FloorTrackSource::kPrior);
+  st = t.update(0.5, tf, plane(2.47f, 22.7f), measured);
+  EXPECT_EQ(st.source, pdt::FloorTrackSource::kFitted);  // this frame's own fit
+  for (int i = 1; i <= 20; ++i) {
+    st = t.update(0.5 + i / 15.0, tf, std::nullopt, measured);
+    EXPECT_EQ(st.source, pdt::FloorTrackSource::kPrior) << i;
+    EXPECT_NEAR(st.pose.height, 1.45f, 1e-4f) << i;
+  }
+}
+
+// The same lone fit against camera.yaml's mounting (no tf: a generic guess, often another
+// robot's) is held: there it is usually the right floor (rostest graph_faults runs 5 s
+// without tf on a robot whose camera is not camera.yaml's).
+TEST(FloorTracker, OneFitOverAConfiguredPriorIsHeld) {
+  pdt::FloorTracker t;
+  const pdt::FloorPlane guess = plane(1.10f, 10.0f);
+  t.update(0.0, guess, plane(1.45f, 2.0f), pdt::PriorKind::kConfigured);
+  for (int i = 1; i <= 20; ++i) {
+    const auto& st = t.update(i / 15.0, guess, std::nullopt, pdt::PriorKind::kConfigured);
+    EXPECT_EQ(st.source, pdt::FloorTrackSource::kHeld) << i;
+    EXPECT_NEAR(st.pose.height, 1.45f, 1e-4f) << i;
+  }
+}
+
+// A measured prior that is wrong (a stale tf) still loses to the floor once two fits agree.
+TEST(FloorTracker, AWrongMeasuredPriorOverruledByAgreeingFitsIsHeld) {
+  pdt::FloorTracker t;
+  const pdt::FloorPlane tf = plane(1.10f, 10.0f);
+  const auto measured = pdt::PriorKind::kMeasured;
+  t.update(0.0, tf, plane(1.27f, 4.4f), measured);
+  t.update(1 / 15.0, tf, plane(1.275f, 4.5f), measured);
+  for (int i = 2; i < 30; ++i) {
+    const auto& st = t.update(i / 15.0, tf, std::nullopt, measured);
+    EXPECT_EQ(st.source, pdt::FloorTrackSource::kHeld) << i;
+    EXPECT_NEAR(st.pose.height, 1.27f, 0.01f) << i;
+  }
+}
+
 TEST(FloorTracker, AgreeingFitsRefineThePriorAndShrinkTheUncertainty) {
   pdt::FloorTracker t;
   std::mt19937 rng(3);

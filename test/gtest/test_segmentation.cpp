@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "pdt/core/blob_filter.h"
+#include "shipped_config.h"
 #include "synthetic_depth.h"
 
 namespace {
@@ -115,6 +116,73 @@ TEST(SegmentationSynthetic, SideBySidePeople25cmApartInDepth) {
       EXPECT_EQ(r.res.accepted.size(), 2u);
     }
   }
+}
+
+// The sensor returns no reading on a line across the body (a dark belt, dropout under the
+// chin, as in SYNTHETIC dim_light where a standing person's head was its own blob): with the
+// shipped segmentation.yaml the two sides are one region; without the bridge they are two.
+TEST(SegmentationSynthetic, ALineWithoutDepthDoesNotCutABodyInTwo) {
+  const Eigen::Isometry3f mount = pdt::mountingTransform(1.1f, 0.0f);
+  pdt_test::Scene scene;
+  scene.addPerson(3.0f, 0.0f, 1.75f);
+  cv::Mat depth = pdt_test::renderDepth(scene, kK, mount);
+  // The image row at 1.2 m height on the person (two rows: either parity of the stride).
+  const int v = static_cast<int>(kK.cy + kK.fy * (1.1f - 1.2f) / 2.9f);
+  depth.rowRange(v, v + 2).setTo(std::numeric_limits<float>::quiet_NaN());
+  pdt::SegmentationParams params = pdt_test::shippedConfig().detector.segmentation;
+  ASSERT_GE(params.robust.bridge_invalid, 1);
+  for (const int bridge : {params.robust.bridge_invalid, 0}) {
+    params.robust.bridge_invalid = bridge;
+    pdt::SegmentationResult seg;
+    pdt::segmentDepth(depth, kK, params, mount, seg);
+    const pdt::BlobFilterResult res = pdt::filterBlobs(seg, pdt_test::shippedConfig().detector.filter);
+    int near = 0;
+    float top = 0.0f;
+    for (const pdt::Blob& b : pdt::extractBlobs(seg)) {
+      if (std::abs(b.centroid.x()) < 0.3f && std::abs(b.centroid.z() - 2.9f) < 0.3f) {
+        ++near;
+        top = std::max(top, b.top_height);
+      }
+    }
+    if (bridge > 0) {
+      EXPECT_EQ(near, 1) << "bridge " << bridge;
+      ASSERT_EQ(res.accepted.size(), 1u);
+      EXPECT_NEAR(res.accepted[0].top_height, 1.75f, 0.05f);
+    } else {
+      EXPECT_EQ(near, 2) << "no bridge: head and legs apart";
+    }
+  }
+}
+
+// A shadow (no reading) between a person and a cabinet 0.5 m behind them, too small to be
+// removed as a wall: the depths on its two sides differ, so the bridge does not join them.
+TEST(SegmentationSynthetic, AShadowAtADepthEdgeStillSeparates) {
+  const Eigen::Isometry3f mount = pdt::mountingTransform(1.1f, 0.0f);
+  pdt_test::Scene scene;
+  scene.addPerson(2.5f, 0.0f, 1.75f);
+  scene.boxes.push_back({{3.13f, -0.1f, 0.0f}, {3.5f, 0.7f, 1.5f}});  // left of and behind
+  cv::Mat depth = pdt_test::renderDepth(scene, kK, mount);
+  // The shadow: the column left of the person's left edge, on every row.
+  for (int v = 0; v < depth.rows; ++v) {
+    float* row = depth.ptr<float>(v);
+    for (int u = 1; u < depth.cols; ++u) {
+      if (row[u] < 2.8f && row[u - 1] > 2.8f) {
+        row[u - 1] = std::numeric_limits<float>::quiet_NaN();
+        if (u >= 2) row[u - 2] = std::numeric_limits<float>::quiet_NaN();
+        break;
+      }
+    }
+  }
+  pdt::SegmentationParams params = pdt_test::shippedConfig().detector.segmentation;
+  pdt::SegmentationResult seg;
+  pdt::segmentDepth(depth, kK, params, mount, seg);
+  const pdt::BlobFilterResult res = pdt::filterBlobs(seg, pdt_test::shippedConfig().detector.filter);
+  EXPECT_EQ(seg.wall_pixels, 0);  // the cabinet stays in the image
+  int person = 0;
+  for (const pdt::Blob& b : res.accepted) {
+    person += std::abs(b.centroid.z() - 2.45f) < 0.15f && b.width < 0.6f;
+  }
+  EXPECT_EQ(person, 1);
 }
 
 TEST(SegmentationSynthetic, FloorRemovedFromTiltedCameraWithoutMounting) {

@@ -58,6 +58,7 @@ class GraphFaultsTest(unittest.TestCase):
         rospy.Subscriber("/pdt/tracks", TrackedPersonArray, cls.keep("tracks"), queue_size=200)
         rospy.Subscriber("/diagnostics", DiagnosticArray, cls.keep_status, queue_size=50)
         cls.msgs = cls.read(cls.bag)
+        cls.gt_visible = cls.read_gt_visible(cls.bag)
         cls.pubs = {}
         for _, topic, msg in cls.msgs:
             if topic not in cls.pubs:
@@ -85,6 +86,14 @@ class GraphFaultsTest(unittest.TestCase):
                 if topic.startswith("/") and not topic.startswith("/pdt/"):
                     msgs.append((t.to_sec(), topic, msg))
         return msgs
+
+    @staticmethod
+    def read_gt_visible(bag_path, min_visible=0.4):
+        """Bag times of the GT frames in which a person is in view, at least min_visible of
+        the body (the evaluation's relevant frames)."""
+        with rosbag.Bag(bag_path) as bag:
+            return [t.to_sec() for _, m, t in bag.read_messages(topics=["/pdt/gt/persons"])
+                    if any(p.in_view and p.visible_fraction >= min_visible for p in m.persons)]
 
     @classmethod
     def keep(cls, table):
@@ -192,7 +201,15 @@ class GraphFaultsTest(unittest.TestCase):
             self.assertGreaterEqual(len(dets), n - 2, what)
             self.assertGreaterEqual(tracks, n - 2, what)
             self.assertGreaterEqual(with_person, reference - 3, what)
-            self.assertGreater(reference, 0.4 * n, what)  # the person is there to be lost
+            # The person is there to be lost: in view in most frames (the bag's GT), and found
+            # in a good share of them by the fault-free pass. (In the no-odometry phase a close
+            # person seen from the side with the legs cut is found in 24 of 60 frames, all in
+            # view: HOG misses that pose. Code before 2026-12-19 found 33 there only because a
+            # stray floor fit, held 10 s against a right tf, happened to stretch the window.)
+            t0 = self.msgs[0][0]
+            visible = sum(1 for t in self.gt_visible if lo <= t - t0 < hi)
+            self.assertGreater(visible, 0.6 * n, what)
+            self.assertGreater(reference, 0.5 * visible, what)
 
     def test_2_diagnostics_say_what_is_missing(self):
         early = self.statuses("segmentation", 1.0, NO_CAMERA_UNTIL)
@@ -231,6 +248,10 @@ class GraphFaultsTest(unittest.TestCase):
         rospy.loginfo("graph_faults 1 Hz odometry: confirmed in %d frames, ids %s (fault-free "
                       "pass: %d frames, ids %s)", len(ids), sorted(set(ids)), len(reference),
                       sorted(set(reference)))
+        per_second = [(len(self.confirmed_ids(0, t, t + 1.0)),
+                       len(self.confirmed_ids(1, t, t + 1.0)))
+                      for t in range(int(NO_CAMERA_UNTIL), int(ODOM_1HZ_UNTIL))]
+        rospy.loginfo("graph_faults 1 Hz odometry per second (faults, fault-free): %s", per_second)
         self.assertGreater(len(reference), 40)
         self.assertGreaterEqual(len(ids), 0.9 * len(reference))
 

@@ -15,6 +15,13 @@
 // A fit whose innovation fails the chi-square gate is an outlier (a table top, a couch seat),
 // unless `reinit_after` such fits in a row agree with each other: then the floor has moved
 // (or the prior was wrong) and the state restarts at the fit.
+//
+// The first fit against the prior wins outright when they disagree (a wrong mounting must
+// not cost frames). Whether it is also held through frames without a fit depends on where
+// the prior came from (PriorKind): against a measured prior (tf) a lone overruling fit is
+// held only once a second fit agrees with it, since one stray fit on a far sloped surface
+// must not replace the robot's own tf for hold_time; against a configured prior (camera.yaml,
+// a generic guess) it is held as any fit.
 #pragma once
 
 #include <Eigen/Core>
@@ -55,6 +62,10 @@ struct FloorPose {
   float roll = 0.0f;    // rad
 };
 
+// Where a prior comes from: tf measures this robot's mounting; camera.yaml's mounting is a
+// guess that may belong to another robot.
+enum class PriorKind { kConfigured, kMeasured };
+
 FloorPose floorPoseFromPlane(const FloorPlane& plane);
 FloorPlane planeFromFloorPose(const FloorPose& pose);
 
@@ -88,10 +99,12 @@ class FloorTracker {
   explicit FloorTracker(const FloorTrackerParams& params = {});
 
   // One frame at time `stamp` (s; a time jump backwards restarts from the prior). `prior`:
-  // the floor implied by tf / the configured mounting, if any. `fit`: this frame's floor fit.
-  // Returns the status; status().pose is the floor to use unless source is kNone.
+  // the floor implied by tf / the configured mounting, if any, and `kind`, where it came
+  // from. `fit`: this frame's floor fit. Returns the status; status().pose is the floor to
+  // use unless source is kNone.
   const FloorTrackStatus& update(double stamp, const std::optional<FloorPlane>& prior,
-                                 const std::optional<FloorPlane>& fit);
+                                 const std::optional<FloorPlane>& fit,
+                                 PriorKind kind = PriorKind::kConfigured);
 
   const FloorTrackStatus& status() const { return status_; }
   void reset();
@@ -109,6 +122,9 @@ class FloorTracker {
   std::optional<Vec3> prior_;
   bool initialised_ = false;
   bool from_fits_ = false;  // the state came from fits (not the prior alone)
+  // True while the state rests on one fit that overruled a measured prior and no other fit
+  // has agreed with it yet: such a state is not held when the next frame has no fit.
+  bool lone_fit_ = false;
   double last_stamp_ = 0.0;
   double last_fit_stamp_ = 0.0;
   int rejected_in_row_ = 0;

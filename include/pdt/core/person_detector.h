@@ -141,11 +141,13 @@ class PersonDetector {
   // positions use its x, y and yaw with the tracked floor's height, pitch and roll (without
   // a prior: camera straight above the origin, no yaw). `frame_id` must increase; `stamp`
   // (seconds) paces the floor tracker, whose state carries over between calls.
+  // `prior_kind`: whether T_base_camera is tf (measured) or camera.yaml (FloorTracker).
   // Throws std::invalid_argument on mismatched image sizes or types.
   PersonDetectionResult detect(const cv::Mat& bgr, const cv::Mat& depth,
                                const CameraIntrinsics& intrinsics,
                                const std::optional<Eigen::Isometry3f>& T_base_camera,
-                               uint64_t frame_id, double stamp);
+                               uint64_t frame_id, double stamp,
+                               PriorKind prior_kind = PriorKind::kConfigured);
 
   // The classifier layers alone (HOG, Haar fallback, NMS) on blobs that a blob filter has
   // already produced for this frame with `floor`: the nodelet graph's detector stage, where

@@ -33,6 +33,10 @@ struct RobustSegmentationParams {
   // Neighbours join one region if |z1 - z2| <= edge_k * sigma_z(z) + edge_c.
   float edge_k = 3.0f;         // no unit (default 3)
   float edge_c = 0.03f;        // m (default 0.03 at downsample 2)
+  // Pixels up to this many working pixels apart, with only pixels without a depth reading
+  // between them, are neighbours too (same test): a line of dropout across a chin or a belt
+  // does not cut a body in two. 0 = off (default 0).
+  int bridge_invalid = 0;
   // Pixels lower than floor_margin + floor_sigmas * sigma_z(d) above the floor are floor.
   float floor_margin = 0.05f;  // m (default 0.05)
   float floor_sigmas = 2.0f;   // (default 2)
@@ -74,12 +78,14 @@ struct SegmentationResult {
 // `depth`: CV_32FC1 metres, NaN (or <= 0) invalid, as toMetricDepth produces.
 // `T_base_camera`: optional mounting (see floorFromMounting), the floor tracker's prior; the
 // floor fitted in this image (params.floor.estimate) is fused with it by `tracker`, whose
-// state carries over between frames (`stamp`, seconds). `out` buffers are reused.
+// state carries over between frames (`stamp`, seconds); `prior_kind` says whether the prior
+// is tf or camera.yaml (see FloorTracker). `out` buffers are reused.
 // Throws std::invalid_argument on an empty or non-CV_32FC1 image or bad parameters.
 void segmentDepth(const cv::Mat& depth, const CameraIntrinsics& intrinsics,
                   const SegmentationParams& params,
                   const std::optional<Eigen::Isometry3f>& T_base_camera, FloorTracker& tracker,
-                  double stamp, SegmentationResult& out);
+                  double stamp, SegmentationResult& out,
+                  PriorKind prior_kind = PriorKind::kConfigured);
 
 // A single frame with no history: as above with a fresh tracker.
 void segmentDepth(const cv::Mat& depth, const CameraIntrinsics& intrinsics,

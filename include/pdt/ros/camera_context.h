@@ -20,6 +20,7 @@
 
 #include "pdt/config/pipeline_config.h"
 #include "pdt/core/camera.h"
+#include "pdt/core/floor_tracker.h"
 
 namespace pdt {
 
@@ -33,8 +34,10 @@ class CameraContext {
   CameraIntrinsics intrinsics(uint32_t width, uint32_t height);
 
   // base_link <- camera optical frame at the image's stamp; nullopt when mounting_source is
-  // "none" (the floor is then estimated from the depth image alone).
-  std::optional<Eigen::Isometry3f> mounting(const std_msgs::Header& header);
+  // "none" (the floor is then estimated from the depth image alone). `kind`, if given, is set
+  // to kMeasured when the mounting came from tf, kConfigured when from camera.yaml.
+  std::optional<Eigen::Isometry3f> mounting(const std_msgs::Header& header,
+                                            PriorKind* kind = nullptr);
 
   const std::string& baseFrame() const { return config_.base_frame; }
   const DepthRange& depthRange() const { return range_; }
