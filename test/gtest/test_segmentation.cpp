@@ -135,14 +135,11 @@ TEST(SegmentationSynthetic, ALineWithoutDepthDoesNotCutABodyInTwo) {
     params.robust.bridge_invalid = bridge;
     pdt::SegmentationResult seg;
     pdt::segmentDepth(depth, kK, params, mount, seg);
-    const pdt::BlobFilterResult res = pdt::filterBlobs(seg, pdt_test::shippedConfig().detector.filter);
+    const pdt::BlobFilterResult res =
+        pdt::filterBlobs(seg, pdt_test::shippedConfig().detector.filter);
     int near = 0;
-    float top = 0.0f;
     for (const pdt::Blob& b : pdt::extractBlobs(seg)) {
-      if (std::abs(b.centroid.x()) < 0.3f && std::abs(b.centroid.z() - 2.9f) < 0.3f) {
-        ++near;
-        top = std::max(top, b.top_height);
-      }
+      near += std::abs(b.centroid.x()) < 0.3f && std::abs(b.centroid.z() - 2.9f) < 0.3f;
     }
     if (bridge > 0) {
       EXPECT_EQ(near, 1) << "bridge " << bridge;
@@ -176,7 +173,8 @@ TEST(SegmentationSynthetic, AShadowAtADepthEdgeStillSeparates) {
   pdt::SegmentationParams params = pdt_test::shippedConfig().detector.segmentation;
   pdt::SegmentationResult seg;
   pdt::segmentDepth(depth, kK, params, mount, seg);
-  const pdt::BlobFilterResult res = pdt::filterBlobs(seg, pdt_test::shippedConfig().detector.filter);
+  const pdt::BlobFilterResult res =
+      pdt::filterBlobs(seg, pdt_test::shippedConfig().detector.filter);
   EXPECT_EQ(seg.wall_pixels, 0);  // the cabinet stays in the image
   int person = 0;
   for (const pdt::Blob& b : res.accepted) {
