@@ -106,8 +106,12 @@ always_on: false
 opencv_threads: -1
 # Run the Haar fallback layer (default true).
 use_haar: true
-# Report accepted blobs no classifier confirmed, as depth-only detections (default false).
-emit_depth_only: false
+# Also send the accepted blobs that no classifier confirmed, as unverified depth-only
+# detections (detector DETECTOR_DEPTH; default false). They are no detections: the tracker
+# uses them only to keep a confirmed track measured for tracker.yaml's
+# unverified_support_time, and the evaluation leaves them out of every detection figure.
+# Shipped true for that tracker support.
+emit_depth_only: true
 # Person height assumed when the blob's top is cut or unknown, metres (default 1.7), and
 # the clamp on a blob's top height, metres (default 2.1).
 default_person_height: 1.7

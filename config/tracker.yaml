@@ -141,6 +141,15 @@ coast_velocity_tau: 0.5
 # An unmatched detection this close to a track updated in the same frame is a duplicate,
 # not a new person, metres (default 0.3).
 duplicate_distance: 0.3
+# A confirmed track whose last classifier-confirmed update is at most this old may be
+# updated by an unverified depth blob (person_detector.yaml emit_depth_only) in its gate,
+# once the classifier detections are assigned; such a blob never starts a track and never
+# changes a track's size or colour model. A person half out of the image, turned away or
+# bending stays a blob of the right size where the track predicts it while HOG and Haar
+# miss them. Seconds (default 0 = off; 1.0 here, set before measuring as half of
+# confirmed_timeout: long enough to bridge the classifier's typical gaps, short enough that
+# a track does not live on an object the person left).
+unverified_support_time: 1.0
 # mbot_person_estimated_data may report a coasting (unmatched, predicted) confirmed track
 # (default true); false: only tracks matched in this frame.
 estimate_includes_coasting: true

@@ -2,7 +2,7 @@
 
 uint8 DETECTOR_HOG = 0        # HOG + linear SVM on a segmented blob
 uint8 DETECTOR_HAAR = 1       # Haar upper-body cascade (fallback when HOG finds nobody)
-uint8 DETECTOR_DEPTH = 2      # depth blob only (no image classifier confirmed it)
+uint8 DETECTOR_DEPTH = 2      # UNVERIFIED depth blob (no classifier confirmed it; person_detector.yaml emit_depth_only): not a detected person, sent after the people for the tracker's support of confirmed tracks (tracker.yaml unverified_support_time)
 uint8 DETECTOR_HEAD_SHOULDERS = 3  # depth head-and-shoulders profile (close person, legs out of view; or a whole body HOG scored above 0 but under its threshold)
 
 uint32 detection_id           # index of the detection within its frame (0-based), no unit

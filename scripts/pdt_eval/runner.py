@@ -6,6 +6,11 @@ detector-only variant, or a run that crashed before writing it). estimate.csv (t
 /mbot_person_estimated_data) reads as None when absent: runs from before it was written have
 no estimate stream, which is not the same as an estimate that never found anyone. Empty cells
 read as NaN.
+
+Rows of detections.csv whose layer is "depth" are the detector's unverified depth blobs
+(DETECTOR_DEPTH: no image classifier confirmed them), sent so that the tracker can keep a
+confirmed track measured (tracker.yaml unverified_support_time). They are no detections:
+Run.detections leaves them out and Run.candidates holds them.
 """
 
 from __future__ import annotations
@@ -37,6 +42,7 @@ REQUIRED = {  # columns the evaluation cannot do without
 }
 TABLES = ("frames", "detections", "tracks", "timings")  # read as empty when absent
 TRACK_STATES = ("tentative", "confirmed", "coasting")
+UNVERIFIED_LAYER = "depth"
 
 
 class RunFormatError(ValueError):
@@ -56,6 +62,7 @@ class Run:
     # Per tracker-stepped frame: found (bool), track_id (engaged, -1 = none), x, y (base_link);
     # None = the folder has no estimate.csv.
     estimate: pd.DataFrame | None = None
+    candidates: pd.DataFrame | None = None  # the "depth" rows of detections.csv
 
     @property
     def name(self) -> str:
@@ -124,12 +131,15 @@ def read_run(path: str | Path) -> Run:
         det[c] = pd.to_numeric(det[c], errors="coerce")
     for c in ("x", "y"):
         trk[c] = pd.to_numeric(trk[c], errors="coerce")
+    unverified = det["layer"] == UNVERIFIED_LAYER
+    candidates = det[unverified].reset_index(drop=True)
+    det = det[~unverified].reset_index(drop=True)
     variant = str(meta.get("variant") or path.name)
     # The paper-mode segmentation is a method of its own in every table ("_paperseg").
     if meta.get("segmentation_mode") == "paper" and variant in ("integrated", "seg_hog"):
         variant += "_paperseg"
     return Run(path, variant, meta, tables["frames"], det, trk, tables["timings"], missing,
-               _read_estimate(path / "estimate.csv"))
+               _read_estimate(path / "estimate.csv"), candidates)
 
 
 def _read_estimate(f: Path) -> pd.DataFrame | None:

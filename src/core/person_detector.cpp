@@ -389,8 +389,14 @@ PersonDetectionResult PersonDetector::classify(
     }
   }
   out.persons = suppress(std::move(found));
+  const auto depth_only = std::stable_partition(
+      out.persons.begin(), out.persons.end(),
+      [](const PersonDetection& d) { return d.layer != DetectorLayer::kDepth; });
+  out.unverified.assign(depth_only, out.persons.end());
+  out.persons.erase(depth_only, out.persons.end());
   if (params_.appearance) {
     for (PersonDetection& d : out.persons) addAppearance(bgr, depth, d);
+    for (PersonDetection& d : out.unverified) addAppearance(bgr, depth, d);
   }
   out.timings.total = msSince(t_start);
   return out;

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <bitset>
 #include <cmath>
+#include <limits>
 
 #include "pdt/core/association.h"
 
@@ -96,8 +97,13 @@ const std::vector<Track>& Tracker::step(double time, const OdometryInput& odom,
     R.push_back(measurementNoise(d));
   }
 
-  const Eigen::MatrixXd cost = associationCost(tracks_, dets, R, time, params_.association);
-  const std::vector<int> assignment = associate(cost);
+  Eigen::MatrixXd cost = associationCost(tracks_, dets, R, time, params_.association);
+  const Eigen::MatrixXd full_cost = cost;
+  for (size_t j = 0; j < dets.size(); ++j) {
+    if (!dets[j].verified) cost.col(static_cast<Eigen::Index>(j)).setConstant(std::numeric_limits<double>::infinity());
+  }
+  std::vector<int> assignment = associate(cost);
+  supportWithUnverified(full_cost, dets, time, assignment);
   std::vector<char> used(dets.size(), 0);
   for (size_t i = 0; i < tracks_.size(); ++i) {
     const int j = assignment[i];
@@ -129,6 +135,32 @@ const std::vector<Track>& Tracker::step(double time, const OdometryInput& odom,
     last_odom_time_ = time;
   }
   return tracks_;
+}
+
+void Tracker::supportWithUnverified(const Eigen::MatrixXd& cost,
+                                    const std::vector<Detection>& dets, double time,
+                                    std::vector<int>& assignment) const {
+  const double support = params_.lifecycle.unverified_support_time;
+  if (!(support > 0.0)) return;
+  std::vector<int> rows, cols;
+  for (size_t i = 0; i < tracks_.size(); ++i) {
+    const Track& t = tracks_[i];
+    if (assignment[i] < 0 && t.isConfirmed() && time - t.last_verified <= support) {
+      rows.push_back(static_cast<int>(i));
+    }
+  }
+  for (size_t j = 0; j < dets.size(); ++j) {
+    if (!dets[j].verified) cols.push_back(static_cast<int>(j));
+  }
+  if (rows.empty() || cols.empty()) return;
+  Eigen::MatrixXd sub(rows.size(), cols.size());
+  for (size_t r = 0; r < rows.size(); ++r) {
+    for (size_t c = 0; c < cols.size(); ++c) sub(r, c) = cost(rows[r], cols[c]);
+  }
+  const std::vector<int> a = solveAssignment(sub, unassignedCost(params_.association));
+  for (size_t r = 0; r < rows.size(); ++r) {
+    if (a[r] >= 0) assignment[rows[r]] = cols[a[r]];
+  }
 }
 
 std::vector<int> Tracker::associate(const Eigen::MatrixXd& cost) const {
@@ -205,6 +237,11 @@ void Tracker::updateMatched(Track& t, const Detection& d, double time) {
   t.last_hit = time;
   t.unseen_in_view = 0.0;
   t.hit_history = (t.hit_history << 1) | 1u;
+  if (!d.verified) {  // only a confirmed track gets one; it must not teach the models
+    t.state = TrackState::kConfirmed;
+    return;
+  }
+  t.last_verified = time;
   blendSize(t.size(d.extent).width, d.width, a.model_rate);
   blendSize(t.size(d.extent).height, d.height, a.model_rate);
   blendHistogram(t.histogram, d.histogram, a.model_rate);
@@ -247,7 +284,7 @@ void Tracker::createTracks(const std::vector<Detection>& dets,
                            double time) {
   const size_t existing = tracks_.size();
   for (size_t j = 0; j < dets.size(); ++j) {
-    if (used[j]) continue;
+    if (used[j] || !dets[j].verified) continue;
     bool duplicate = false;
     for (size_t i = 0; i < tracks_.size() && !duplicate; ++i) {
       const bool fresh = i >= existing || tracks_[i].matched;
@@ -258,7 +295,7 @@ void Tracker::createTracks(const std::vector<Detection>& dets,
     Track t;
     t.id = next_id_++;
     t.kf = KalmanTrack(dets[j].position, R[j], params_.motion);
-    t.created = t.last_hit = time;
+    t.created = t.last_hit = t.last_verified = time;
     t.hits = t.frames = 1;
     t.hit_history = 1u;
     t.matched = true;

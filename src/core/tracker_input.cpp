@@ -12,6 +12,7 @@ Detection trackerInput(const PersonDetection& p) {
     d.covariance = C;
   }
   d.extent = p.extent;
+  d.verified = p.layer != DetectorLayer::kDepth;
   const auto metric = [](double v) { return std::isfinite(v) && v > 0.0; };
   if (metric(p.size.width)) d.width = p.size.width;
   if (metric(p.size.height)) d.height = p.size.height;

@@ -194,6 +194,9 @@ class DetectorNodelet : public nodelet::Nodelet {
       out->detections.push_back(detectionToMsg(d, static_cast<uint32_t>(out->detections.size())));
     }
     persons_ = out->detections.size();
+    for (const PersonDetection& d : result.unverified) {  // DETECTOR_DEPTH, after the people
+      out->detections.push_back(detectionToMsg(d, static_cast<uint32_t>(out->detections.size())));
+    }
     pub_.publish(out);
   }
 

@@ -26,6 +26,7 @@ Detection toDetection(const DetectedPerson& m) {
     d.covariance = C;  // an unset dimension (> 9999) falls back to the sensor model
   }
   if (m.extent < kBodyExtents) d.extent = static_cast<BodyExtent>(m.extent);
+  d.verified = m.detector != DetectedPerson::DETECTOR_DEPTH;
   const auto metric = [](float v) { return std::isfinite(v) && v > 0.0f; };
   if (metric(m.body_width)) d.width = m.body_width;
   if (metric(m.body_height)) d.height = m.body_height;

@@ -124,7 +124,7 @@ def fake_run(bag, out, variant):
                             det=0, layer="hog", confidence=1.0, x=seen["rx"], y=seen["ry"], z=0,
                             bbox_x=seen["bbox_x"], bbox_y=seen["bbox_y"],
                             bbox_w=seen["bbox_w"], bbox_h=seen["bbox_h"]))
-    fp = dict(frame=5, stamp_ns=frames["stamp_ns"][5], det=1, layer="depth", confidence=0.0,
+    fp = dict(frame=5, stamp_ns=frames["stamp_ns"][5], det=1, layer="haar", confidence=1.0,
               x=9.0, y=9.0, z=0, bbox_x=0, bbox_y=0, bbox_w=10, bbox_h=10)
     det = pd.concat([det, pd.DataFrame([fp])], ignore_index=True)
     trk = pd.DataFrame(dict(frame=det["frame"][:-1], stamp_ns=det["stamp_ns"][:-1], track_id=1,

@@ -22,11 +22,11 @@ TRACKS = """frame,stamp_ns,track_id,state,x,y,vx,vy,var_x,var_y,age,hits,misses,
 """
 
 
-def write(tmp_path, tracks=TRACKS, meta=None):
+def write(tmp_path, tracks=TRACKS, meta=None, detections=DETECTIONS):
     d = tmp_path / "some_folder"
     d.mkdir()
     (d / "frames.csv").write_text(FRAMES)
-    (d / "detections.csv").write_text(DETECTIONS)
+    (d / "detections.csv").write_text(detections)
     (d / "tracks.csv").write_text(tracks)
     if meta is not None:
         (d / "run.json").write_text(json.dumps(meta))
@@ -66,6 +66,14 @@ def test_rejects_unknown_state_and_missing_columns(tmp_path):
         runner.read_run(d)
     with pytest.raises(runner.RunFormatError, match="frames.csv"):
         runner.read_run(tmp_path)
+
+
+def test_unverified_depth_blobs_are_candidates_not_detections(tmp_path):
+    d = write(tmp_path, detections=DETECTIONS + "1,1400000000066666667,2,depth,-0.4,2.5,0.5,0,,,,"
+                                                "400,100,50,200\n")
+    r = runner.read_run(d)
+    assert list(r.detections["layer"]) == ["hog", "hog", "haar"]
+    assert list(r.candidates["layer"]) == ["depth"] and r.candidates["x"].iloc[0] == 2.5
 
 
 def test_write_run_round_trips(tmp_path):

@@ -50,7 +50,7 @@ def run_runner(bag: Path, out: Path) -> list[dict]:
 
 
 def assert_same(rows: list[dict], frame_index: int, persons) -> None:
-    mine = [r for r in rows if int(r["frame"]) == frame_index]
+    mine = [r for r in rows if int(r["frame"]) == frame_index and r["layer"] != "depth"]
     assert len(mine) == len(persons), (frame_index, mine, persons)
     for row, p in zip(mine, persons, strict=False):
         assert row["layer"] == p.layer

@@ -117,7 +117,8 @@ class CompressedLazyTest(unittest.TestCase):
         time.sleep(3.0)
         sub.unregister()
         with lock:
-            with_people = sum(1 for m in got if m.detections)
+            with_people = sum(1 for m in got
+                              if any(d.detector != d.DETECTOR_DEPTH for d in m.detections))
             n = len(got)
         rospy.loginfo("compressed_lazy: %d frames sent, %d detection messages, %d with persons",
                       sent, n, with_people)

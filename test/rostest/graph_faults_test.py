@@ -33,6 +33,12 @@ BURST_FROM = 17.0
 BURST_FRAMES = 100
 
 
+def verified(msg):
+    """A detection message holds a person an image classifier confirmed (DETECTOR_DEPTH
+    entries are unverified blobs for the tracker's support)."""
+    return any(d.detector != d.DETECTOR_DEPTH for d in msg.detections)
+
+
 def manager_pid():
     """The nodelet manager's pid, from its own XML-RPC API (None: not running)."""
     try:
@@ -192,9 +198,9 @@ class GraphFaultsTest(unittest.TestCase):
             n = self.frames_between(lo, hi)
             dets = self.seq_stamps(0, "dets", lo, hi)
             tracks = len(self.seq_stamps(0, "tracks", lo, hi))
-            with_person = sum(1 for m in dets.values() if m.detections)
+            with_person = sum(1 for m in dets.values() if verified(m))
             reference = sum(1 for m in self.seq_stamps(1, "dets", lo, hi).values()
-                            if m.detections)
+                            if verified(m))
             rospy.loginfo("graph_faults %s: %d frames, %d detection and %d track messages, "
                           "%d with a person (fault-free pass: %d)", what, n, len(dets), tracks,
                           with_person, reference)

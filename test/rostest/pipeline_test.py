@@ -78,7 +78,9 @@ def score_detections(dets, gt):
         persons = gt[stamp].persons
         must = [(p.position_robot.x, p.position_robot.y) for p in persons if counted(p)]
         anyone = [(p.position_robot.x, p.position_robot.y) for p in persons if p.in_view]
-        det_xy = [(d.position.x, d.position.y) for d in msg.detections]
+        # DETECTOR_DEPTH: unverified blobs for the tracker's support, no detections
+        det_xy = [(d.position.x, d.position.y) for d in msg.detections
+                  if d.detector != d.DETECTOR_DEPTH]
         relevant += len(must)
         tp += match(must, det_xy)
         fp += len(det_xy) - match(anyone, det_xy)

@@ -117,7 +117,10 @@ struct DetectorTimings {  // ms, measured in the caller's thread
 };
 
 struct PersonDetectionResult {
-  std::vector<PersonDetection> persons;
+  std::vector<PersonDetection> persons;     // the people: an image or depth classifier fired
+  // emit_depth_only: accepted blobs no classifier confirmed (layer kDepth). No detections;
+  // sent along for the tracker's support of confirmed tracks.
+  std::vector<PersonDetection> unverified;
   BlobFilterResult blobs;
   std::vector<HogHit> hog;         // per accepted blob (score -inf if no window fitted)
   FloorEstimate floor;

@@ -21,6 +21,10 @@ struct Detection {
   BodyExtent extent = BodyExtent::kFullBody;  // what width and height measure
   // Torso colour histogram (CV_32F, e.g. 8x8 hue-saturation); empty = no appearance cue.
   cv::Mat histogram;
+  // false: a depth blob that no image classifier confirmed (DETECTOR_DEPTH). It never starts
+  // a track and never changes a track's size or colour model; it only keeps a confirmed
+  // track measured for a short while (LifecycleParams::unverified_support_time).
+  bool verified = true;
 };
 
 enum class TrackState : std::uint8_t {
@@ -37,6 +41,7 @@ struct Track {
   KalmanTrack kf;        // x = (x, y, vx, vy) in base_link at the current time
   double created = 0.0;        // s, time of the first detection
   double last_hit = 0.0;       // s, time of the last associated detection
+  double last_verified = 0.0;  // s, time of the last associated classifier detection
   double unseen_in_view = 0.0; // s spent unmatched while predicted inside the FOV
   int hits = 0;                // frames with an associated detection
   int misses = 0;              // consecutive frames without one

@@ -37,6 +37,13 @@ struct LifecycleParams {
   // m: an unmatched detection this close to a track updated in the same frame is a
   // duplicate (two detector layers firing on one person), not a new person (default 0.3).
   double duplicate_distance = 0.3;
+  // s: a confirmed track whose last classifier-confirmed update is at most this old may be
+  // updated by an unverified depth blob (Detection::verified false) in its gate, after the
+  // verified detections have been assigned. A person half out of the image or turned away
+  // stays a blob of the right size where the track predicts it while HOG and Haar miss
+  // them; the bound keeps a track from living on a static object the person left
+  // (default 0 = off).
+  double unverified_support_time = 0.0;
 };
 
 struct TrackerParams {
@@ -97,6 +104,8 @@ class Tracker {
  private:
   void predictAll(double time, double dt, const OdometryInput& odom);
   std::vector<int> associate(const Eigen::MatrixXd& cost) const;
+  void supportWithUnverified(const Eigen::MatrixXd& cost, const std::vector<Detection>& dets,
+                             double time, std::vector<int>& assignment) const;
   void updateMatched(Track& t, const Detection& d, double time);
   void missUnmatched(Track& t, double dt);
   void createTracks(const std::vector<Detection>& dets, const std::vector<Eigen::Matrix2d>& R,

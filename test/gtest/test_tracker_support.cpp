@@ -1,0 +1,103 @@
+// Unverified depth blobs (DETECTOR_DEPTH) and the tracker, with the shipped tracker.yaml: they
+// keep a confirmed track measured for unverified_support_time after its last classifier hit,
+// and nothing else: no new track, no tentative track confirmed, no size or colour learnt.
+#include <gtest/gtest.h>
+
+#include "pdt/core/tracker.h"
+#include "shipped_config.h"
+
+namespace {
+
+using pdt::Detection;
+using pdt::OdometryInput;
+using pdt::Tracker;
+
+constexpr double kDt = 1.0 / 15.0;
+
+Detection at(double x, double y, bool verified = true) {
+  Detection d;
+  d.position = {x, y};
+  d.width = 0.5;
+  d.height = 1.75;
+  d.verified = verified;
+  return d;
+}
+
+OdometryInput still() {
+  OdometryInput o;
+  o.valid = true;
+  return o;
+}
+
+double supportTime() { return pdt_test::shippedConfig().tracker.lifecycle.unverified_support_time; }
+
+TEST(TrackerSupport, ShippedConfigTurnsItOn) { EXPECT_GT(supportTime(), 0.0); }
+
+TEST(TrackerSupport, UnverifiedBlobsNeverStartATrack) {
+  Tracker tracker(pdt_test::shippedConfig().tracker);
+  double t = 0.0;
+  for (int k = 0; k < 30; ++k, t += kDt) tracker.step(t, still(), {at(2.0, 0.0, false)});
+  EXPECT_TRUE(tracker.tracks().empty());
+  EXPECT_EQ(tracker.status().created, 0);
+}
+
+TEST(TrackerSupport, UnverifiedBlobsDoNotConfirmATentativeTrack) {
+  Tracker tracker(pdt_test::shippedConfig().tracker);
+  double t = 0.0;
+  tracker.step(t, still(), {at(2.0, 0.0)});
+  for (int k = 0; k < 5; ++k) tracker.step(t += kDt, still(), {at(2.0, 0.0, false)});
+  for (const pdt::Track& tr : tracker.tracks()) EXPECT_FALSE(tr.isConfirmed());
+}
+
+// A person seen by HOG for a second, then only as a blob (half out of the image, say): the
+// track stays confirmed and matched for the support time after the last HOG hit, then coasts.
+TEST(TrackerSupport, ABlobKeepsAConfirmedTrackMatchedForTheSupportTimeOnly) {
+  Tracker tracker(pdt_test::shippedConfig().tracker);
+  double t = 0.0;
+  for (int k = 0; k < 15; ++k, t += kDt) tracker.step(t, still(), {at(2.0, 0.0)});
+  ASSERT_EQ(tracker.tracks().size(), 1u);
+  const uint32_t id = tracker.tracks()[0].id;
+  const double last_hog = t - kDt;
+  int matched_within = 0, steps_within = 0, matched_after = 0;
+  for (int k = 0; k < 30; ++k, t += kDt) {  // 2 s: 1 s supported, then coasting
+    tracker.step(t, still(), {at(2.0, 0.05, false)});
+    ASSERT_EQ(tracker.tracks().size(), 1u);
+    const pdt::Track& tr = tracker.tracks()[0];
+    EXPECT_EQ(tr.id, id);
+    if (t - last_hog <= supportTime() - 1e-6) {
+      ++steps_within;
+      matched_within += tr.matched && tr.state == pdt::TrackState::kConfirmed;
+    } else if (t - last_hog > supportTime() + 1e-6) {
+      matched_after += tr.matched;
+    }
+  }
+  EXPECT_GT(steps_within, 5);
+  EXPECT_EQ(matched_within, steps_within);
+  EXPECT_EQ(matched_after, 0);
+  EXPECT_EQ(tracker.tracks()[0].state, pdt::TrackState::kCoasting);
+}
+
+TEST(TrackerSupport, ABlobTeachesNoSize) {
+  Tracker tracker(pdt_test::shippedConfig().tracker);
+  double t = 0.0;
+  for (int k = 0; k < 10; ++k, t += kDt) tracker.step(t, still(), {at(2.0, 0.0)});
+  const double width = tracker.tracks()[0].size(pdt::BodyExtent::kFullBody).width;
+  Detection narrow = at(2.0, 0.0, false);
+  narrow.width = 0.2;  // half a body at the image's edge
+  for (int k = 0; k < 5; ++k, t += kDt) tracker.step(t, still(), {narrow});
+  EXPECT_TRUE(tracker.tracks()[0].matched);
+  EXPECT_DOUBLE_EQ(tracker.tracks()[0].size(pdt::BodyExtent::kFullBody).width, width);
+}
+
+// A classifier detection wins the track over a blob in the same gate; the blob, unmatched,
+// starts nothing.
+TEST(TrackerSupport, AVerifiedDetectionIsAssignedFirst) {
+  Tracker tracker(pdt_test::shippedConfig().tracker);
+  double t = 0.0;
+  for (int k = 0; k < 10; ++k, t += kDt) tracker.step(t, still(), {at(2.0, 0.0)});
+  tracker.step(t, still(), {at(2.0, 0.02, false), at(2.1, 0.1)});
+  ASSERT_EQ(tracker.tracks().size(), 1u);
+  EXPECT_NEAR(tracker.tracks()[0].last_verified, t, 1e-9);
+}
+
+}  // namespace
