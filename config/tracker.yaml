@@ -143,8 +143,10 @@ coast_velocity_tau: 0.5
 duplicate_distance: 0.3
 # A confirmed track whose last classifier-confirmed update is at most this old may be
 # updated by an unverified depth blob (person_detector.yaml emit_depth_only) in its gate,
-# once the classifier detections are assigned; such a blob never starts a track and never
-# changes a track's size or colour model. A person half out of the image, turned away or
+# once the classifier detections are assigned, and only when its colours would re-identify
+# the person (Bhattacharyya distance to the track's histogram at most
+# reid_max_appearance_distance; a blob without colours gives no support). Such a blob never
+# starts a track and never changes a track's size or colour model. A person half out of the image, turned away or
 # bending stays a blob of the right size where the track predicts it while HOG and Haar
 # miss them. Seconds (default 0 = off; 1.0 here, set before measuring as half of
 # confirmed_timeout: long enough to bridge the classifier's typical gaps, short enough that

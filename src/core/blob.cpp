@@ -79,6 +79,12 @@ BorderContact borderContact(const cv::Mat& depth, const cv::Rect& bbox) {
   out.bottom = bottom >= depth.rows - 2 ||
                (bottom >= depth.rows - band &&
                 validFraction(depth, bottom, depth.rows, c0, c1) <= kMaxValid);
+  const int side = static_cast<int>(0.085f * static_cast<float>(depth.cols));
+  const int r0 = b.y, r1 = b.y + b.height, right = b.x + b.width;
+  out.left = b.x <= 2 || (b.x <= side && validFraction(depth, r0, r1, 0, b.x) <= kMaxValid);
+  out.right = right >= depth.cols - 2 ||
+              (right >= depth.cols - side &&
+               validFraction(depth, r0, r1, right, depth.cols) <= kMaxValid);
   return out;
 }
 

@@ -96,6 +96,17 @@ bool upperBodySilhouette(const cv::Mat& depth, const cv::Rect& box, float z,
          0.5f * (left.behind + right.behind) >= p.haar_min_background_fraction;
 }
 
+bool PersonDetector::sideCutBody(const cv::Mat& depth, const RejectedBlob& r) const {
+  if (r.reason != BlobRejection::kTooNarrow) return false;
+  // The image's side cuts the body: its measured width is a lower bound, so only the width
+  // test may fail; every other limit of a person must hold.
+  BlobFilterParams any_width = params_.filter;
+  any_width.min_width = 0.0f;
+  if (checkBlob(r.blob, any_width) != BlobRejection::kNone) return false;
+  const BorderContact c = borderContact(depth, r.blob.bbox);
+  return c.left || c.right;
+}
+
 PersonWindow personWindow(const Blob& blob, const FloorEstimate& floor,
                           const CameraIntrinsics& k, const PersonDetectorParams& params) {
   return personWindow(blob, floor, k, params, blob.bbox.y <= 2);
@@ -386,6 +397,11 @@ PersonDetectionResult PersonDetector::classify(
       found.push_back(makeDetection(DetectorLayer::kDepth, out.hog[i].score, b.centroid, b.bbox,
                                     static_cast<int>(i)));
       setBlobSize(found.back(), b);
+    }
+    for (const RejectedBlob& r : out.blobs.rejected) {
+      if (!sideCutBody(depth, r)) continue;
+      found.push_back(makeDetection(DetectorLayer::kDepth, 0.0, r.blob.centroid, r.blob.bbox, -1));
+      setBlobSize(found.back(), r.blob);
     }
   }
   out.persons = suppress(std::move(found));

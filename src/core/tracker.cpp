@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "pdt/core/association.h"
+#include "pdt/core/track_matching.h"
 
 namespace pdt {
 
@@ -153,9 +154,16 @@ void Tracker::supportWithUnverified(const Eigen::MatrixXd& cost,
     if (!dets[j].verified) cols.push_back(static_cast<int>(j));
   }
   if (rows.empty() || cols.empty()) return;
+  // A blob carries the track's identity only when its colours would re-identify the person
+  // (the gallery's bar, stricter than the association's appearance gate); no colours, no
+  // support.
+  const double max_app = params_.reid.max_appearance_distance;
   Eigen::MatrixXd sub(rows.size(), cols.size());
   for (size_t r = 0; r < rows.size(); ++r) {
-    for (size_t c = 0; c < cols.size(); ++c) sub(r, c) = cost(rows[r], cols[c]);
+    for (size_t c = 0; c < cols.size(); ++c) {
+      const double app = appearanceDistance(tracks_[rows[r]].histogram, dets[cols[c]].histogram);
+      sub(r, c) = app <= max_app ? cost(rows[r], cols[c]) : std::numeric_limits<double>::infinity();
+    }
   }
   const std::vector<int> a = solveAssignment(sub, unassignedCost(params_.association));
   for (size_t r = 0; r < rows.size(); ++r) {

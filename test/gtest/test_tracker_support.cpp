@@ -1,6 +1,7 @@
 // Unverified depth blobs (DETECTOR_DEPTH) and the tracker, with the shipped tracker.yaml: they
 // keep a confirmed track measured for unverified_support_time after its last classifier hit,
-// and nothing else: no new track, no tentative track confirmed, no size or colour learnt.
+// when their colours would re-identify the person, and nothing else: no new track, no
+// tentative track confirmed, no size or colour learnt.
 #include <gtest/gtest.h>
 
 #include "pdt/core/tracker.h"
@@ -14,12 +15,20 @@ using pdt::Tracker;
 
 constexpr double kDt = 1.0 / 15.0;
 
-Detection at(double x, double y, bool verified = true) {
+// An 8x8 hue-saturation histogram with all its mass in one bin (the detector's format).
+cv::Mat colours(int bin) {
+  cv::Mat h = cv::Mat::zeros(8, 8, CV_32F);
+  h.at<float>(bin / 8, bin % 8) = 1.0f;
+  return h;
+}
+
+Detection at(double x, double y, bool verified = true, int colour_bin = 10) {
   Detection d;
   d.position = {x, y};
   d.width = 0.5;
   d.height = 1.75;
   d.verified = verified;
+  d.histogram = colours(colour_bin);
   return d;
 }
 
@@ -75,6 +84,21 @@ TEST(TrackerSupport, ABlobKeepsAConfirmedTrackMatchedForTheSupportTimeOnly) {
   EXPECT_EQ(matched_within, steps_within);
   EXPECT_EQ(matched_after, 0);
   EXPECT_EQ(tracker.tracks()[0].state, pdt::TrackState::kCoasting);
+}
+
+// Another person's colours, or a couch's, where the track predicts its person: no support.
+TEST(TrackerSupport, ABlobOfOtherColoursGivesNoSupport) {
+  Tracker tracker(pdt_test::shippedConfig().tracker);
+  double t = 0.0;
+  for (int k = 0; k < 15; ++k, t += kDt) tracker.step(t, still(), {at(2.0, 0.0)});
+  tracker.step(t, still(), {at(2.0, 0.05, false, 50)});
+  EXPECT_FALSE(tracker.tracks()[0].matched);
+  Detection grey = at(2.0, 0.05, false);
+  grey.histogram.release();  // no colours: no identity either
+  tracker.step(t + kDt, still(), {grey});
+  EXPECT_FALSE(tracker.tracks()[0].matched);
+  tracker.step(t + 2 * kDt, still(), {at(2.0, 0.05, false)});
+  EXPECT_TRUE(tracker.tracks()[0].matched);
 }
 
 TEST(TrackerSupport, ABlobTeachesNoSize) {

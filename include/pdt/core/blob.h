@@ -42,6 +42,8 @@ BlobAxes blobAxes(const FloorEstimate& floor);
 struct BorderContact {
   bool top = false;
   bool bottom = false;
+  bool left = false;   // the same test against the side edges (8.5 % of the image width)
+  bool right = false;
 };
 // `depth`: CV_32FC1, NaN invalid.
 BorderContact borderContact(const cv::Mat& depth, const cv::Rect& bbox);

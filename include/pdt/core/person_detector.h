@@ -118,8 +118,9 @@ struct DetectorTimings {  // ms, measured in the caller's thread
 
 struct PersonDetectionResult {
   std::vector<PersonDetection> persons;     // the people: an image or depth classifier fired
-  // emit_depth_only: accepted blobs no classifier confirmed (layer kDepth). No detections;
-  // sent along for the tracker's support of confirmed tracks.
+  // emit_depth_only: accepted blobs no classifier confirmed, and blobs rejected only as too
+  // narrow where the image's side cuts them (layer kDepth). No detections; sent along for
+  // the tracker's support of confirmed tracks.
   std::vector<PersonDetection> unverified;
   BlobFilterResult blobs;
   std::vector<HogHit> hog;         // per accepted blob (score -inf if no window fitted)
@@ -173,6 +174,9 @@ class PersonDetector {
                                 const Eigen::Vector3f& p_cam, const cv::Rect& bbox,
                                 int blob) const;
   void setBlobSize(PersonDetection& d, const Blob& b) const;
+  // A blob rejected only for being too narrow, in contact with the image's left or right
+  // edge: a person partly out of view (emit_depth_only sends it as unverified).
+  bool sideCutBody(const cv::Mat& depth, const RejectedBlob& r) const;
   // Regions the fallback looks at: accepted blobs HOG turned down, then rejected blobs that
   // may hide a person, nearest first, within haar_max_depth, at most haar_max_regions.
   std::vector<cv::Rect> haarRegions(const PersonDetectionResult& res) const;
