@@ -109,10 +109,10 @@ use_haar: true
 # Also send the accepted blobs that no classifier confirmed, and the blobs rejected only as
 # too narrow where the image's left or right edge cuts them (a person partly out of view:
 # the measured width is a lower bound; every other limit of blob_filter.yaml holds), as
-# unverified depth-only detections (detector DETECTOR_DEPTH; default false). They are no detections: the tracker
-# uses them only to keep a confirmed track measured for tracker.yaml's
-# unverified_support_time, and the evaluation leaves them out of every detection figure.
-# Shipped true for that tracker support.
+# unverified depth-only detections (detector DETECTOR_DEPTH, after the people; default
+# false). They are no detections: the tracker uses them only to keep a confirmed track
+# measured for tracker.yaml's unverified_support_time, and the evaluation leaves them out
+# of every detection figure. Shipped true for that tracker support.
 emit_depth_only: true
 # Person height assumed when the blob's top is cut or unknown, metres (default 1.7), and
 # the clamp on a blob's top height, metres (default 2.1).

@@ -146,11 +146,11 @@ duplicate_distance: 0.3
 # once the classifier detections are assigned, and only when its colours would re-identify
 # the person (Bhattacharyya distance to the track's histogram at most
 # reid_max_appearance_distance; a blob without colours gives no support). Such a blob never
-# starts a track and never changes a track's size or colour model. A person half out of the image, turned away or
-# bending stays a blob of the right size where the track predicts it while HOG and Haar
-# miss them. Seconds (default 0 = off; 1.0 here, set before measuring as half of
-# confirmed_timeout: long enough to bridge the classifier's typical gaps, short enough that
-# a track does not live on an object the person left).
+# starts a track and never changes a track's size or colour model. A person half out of
+# the image, turned away or bending stays a blob of the right size where the track predicts
+# it while HOG and Haar miss them. Seconds (default 0 = off; 1.0 here, set before measuring
+# as half of confirmed_timeout: long enough to bridge the classifier's typical gaps, short
+# enough that a track does not live on an object the person left).
 unverified_support_time: 1.0
 # mbot_person_estimated_data may report a coasting (unmatched, predicted) confirmed track
 # (default true); false: only tracks matched in this frame.

@@ -13,6 +13,8 @@ namespace pdt {
 
 namespace {
 
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
 bool finitePose(const Pose2D& p) {
   return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.yaw);
 }
@@ -101,7 +103,7 @@ const std::vector<Track>& Tracker::step(double time, const OdometryInput& odom,
   Eigen::MatrixXd cost = associationCost(tracks_, dets, R, time, params_.association);
   const Eigen::MatrixXd full_cost = cost;
   for (size_t j = 0; j < dets.size(); ++j) {
-    if (!dets[j].verified) cost.col(static_cast<Eigen::Index>(j)).setConstant(std::numeric_limits<double>::infinity());
+    if (!dets[j].verified) cost.col(static_cast<Eigen::Index>(j)).setConstant(kInf);
   }
   std::vector<int> assignment = associate(cost);
   supportWithUnverified(full_cost, dets, time, assignment);
@@ -162,7 +164,7 @@ void Tracker::supportWithUnverified(const Eigen::MatrixXd& cost,
   for (size_t r = 0; r < rows.size(); ++r) {
     for (size_t c = 0; c < cols.size(); ++c) {
       const double app = appearanceDistance(tracks_[rows[r]].histogram, dets[cols[c]].histogram);
-      sub(r, c) = app <= max_app ? cost(rows[r], cols[c]) : std::numeric_limits<double>::infinity();
+      sub(r, c) = app <= max_app ? cost(rows[r], cols[c]) : kInf;
     }
   }
   const std::vector<int> a = solveAssignment(sub, unassignedCost(params_.association));

@@ -40,8 +40,8 @@ struct LifecycleParams {
   // s: a confirmed track whose last classifier-confirmed update is at most this old may be
   // updated by an unverified depth blob (Detection::verified false) in its gate, after the
   // verified detections have been assigned, when the blob's colours would re-identify the
-  // person (ReidParams::max_appearance_distance). A person half out of the image or turned away
-  // stays a blob of the right size where the track predicts it while HOG and Haar miss
+  // person (ReidParams::max_appearance_distance). A person half out of the image or turned
+  // away stays a blob of the right size where the track predicts it while HOG and Haar miss
   // them; the bound keeps a track from living on a static object the person left
   // (default 0 = off).
   double unverified_support_time = 0.0;
