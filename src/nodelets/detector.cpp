@@ -190,13 +190,8 @@ class DetectorNodelet : public nodelet::Nodelet {
     fieldOfViewToMsg(cameraFieldOfView(result.T_base_camera, k, static_cast<int>(depth->width),
                                        range.min_depth, range.max_depth, FieldOfView{}),
                      *out);
-    for (const PersonDetection& d : result.persons) {
-      out->detections.push_back(detectionToMsg(d, static_cast<uint32_t>(out->detections.size())));
-    }
-    persons_ = out->detections.size();
-    for (const PersonDetection& d : result.unverified) {  // DETECTOR_DEPTH, after the people
-      out->detections.push_back(detectionToMsg(d, static_cast<uint32_t>(out->detections.size())));
-    }
+    detectionsToMsg(result, *out);
+    persons_ = result.persons.size();
     pub_.publish(out);
   }
 

@@ -95,6 +95,14 @@ DetectedPerson detectionToMsg(const PersonDetection& d, uint32_t detection_id) {
   return m;
 }
 
+void detectionsToMsg(const PersonDetectionResult& result, DetectedPersonArray& msg) {
+  for (const auto* list : {&result.persons, &result.unverified}) {
+    for (const PersonDetection& d : *list) {
+      msg.detections.push_back(detectionToMsg(d, static_cast<uint32_t>(msg.detections.size())));
+    }
+  }
+}
+
 void fieldOfViewToMsg(const FieldOfView& fov, DetectedPersonArray& msg) {
   msg.camera_pose.x = fov.mount.x;
   msg.camera_pose.y = fov.mount.y;

@@ -176,12 +176,7 @@ std::optional<FrameOutput> Pipeline::process(const RgbdFrame& frame, const Odome
     rec.times.hog = res.timings.hog;
     if (variant_ == Variant::kIntegrated) rec.times.haar = res.timings.haar;
     rec.times.detector = res.timings.total;
-    for (const auto* list : {&res.persons, &res.unverified}) {  // unverified: DETECTOR_DEPTH
-      for (const PersonDetection& d : *list) {
-        const auto id = static_cast<uint32_t>(out.detections.detections.size());
-        out.detections.detections.push_back(detectionToMsg(d, id));
-      }
-    }
+    detectionsToMsg(res, out.detections);
   } else {
     // The baselines have no floor estimate of their own: the configured mounting stands in
     // when mounting_source is none.

@@ -23,6 +23,7 @@ import rosbag
 import rosgraph
 import rospy
 import rostest
+from graph_play import people
 from pdt.msg import DetectedPersonArray
 from sensor_msgs.msg import CameraInfo, CompressedImage
 
@@ -117,8 +118,7 @@ class CompressedLazyTest(unittest.TestCase):
         time.sleep(3.0)
         sub.unregister()
         with lock:
-            with_people = sum(1 for m in got
-                              if any(d.detector != d.DETECTOR_DEPTH for d in m.detections))
+            with_people = sum(1 for m in got if people(m))
             n = len(got)
         rospy.loginfo("compressed_lazy: %d frames sent, %d detection messages, %d with persons",
                       sent, n, with_people)

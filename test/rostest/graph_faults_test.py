@@ -23,7 +23,7 @@ import rosgraph
 import rospy
 import rostest
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
-from graph_play import generate_bag
+from graph_play import generate_bag, people
 from pdt.msg import DetectedPersonArray, TrackedPersonArray
 
 NO_CAMERA_UNTIL = 5.0
@@ -31,12 +31,6 @@ ODOM_1HZ_UNTIL = 10.0
 NO_ODOM_UNTIL = 14.0
 BURST_FROM = 17.0
 BURST_FRAMES = 100
-
-
-def verified(msg):
-    """A detection message holds a person an image classifier confirmed (DETECTOR_DEPTH
-    entries are unverified blobs for the tracker's support)."""
-    return any(d.detector != d.DETECTOR_DEPTH for d in msg.detections)
 
 
 def manager_pid():
@@ -198,9 +192,9 @@ class GraphFaultsTest(unittest.TestCase):
             n = self.frames_between(lo, hi)
             dets = self.seq_stamps(0, "dets", lo, hi)
             tracks = len(self.seq_stamps(0, "tracks", lo, hi))
-            with_person = sum(1 for m in dets.values() if verified(m))
+            with_person = sum(1 for m in dets.values() if people(m))
             reference = sum(1 for m in self.seq_stamps(1, "dets", lo, hi).values()
-                            if verified(m))
+                            if people(m))
             rospy.loginfo("graph_faults %s: %d frames, %d detection and %d track messages, "
                           "%d with a person (fault-free pass: %d)", what, n, len(dets), tracks,
                           with_person, reference)

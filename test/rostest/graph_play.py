@@ -13,6 +13,12 @@ import rospy
 SCRIPTS = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "scripts")
 
 
+def people(msg) -> list:
+    """The entries of a DetectedPersonArray that are people: DETECTOR_DEPTH entries are
+    unverified blobs sent for the tracker's support, not detections."""
+    return [d for d in msg.detections if d.detector != d.DETECTOR_DEPTH]
+
+
 def generate_bag(prefix: str) -> str:
     """The test's ~scenario (eval split, ~duration seconds) generated into a fresh temporary
     folder; returns the bag's path."""

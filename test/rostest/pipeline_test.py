@@ -16,7 +16,7 @@ import numpy as np
 import rospy
 import rostest
 from diagnostic_msgs.msg import DiagnosticArray
-from graph_play import generate_bag, play_into_graph
+from graph_play import generate_bag, people, play_into_graph
 from pdt.msg import (
     DepthBlobArray,
     DetectedPersonArray,
@@ -78,9 +78,7 @@ def score_detections(dets, gt):
         persons = gt[stamp].persons
         must = [(p.position_robot.x, p.position_robot.y) for p in persons if counted(p)]
         anyone = [(p.position_robot.x, p.position_robot.y) for p in persons if p.in_view]
-        # DETECTOR_DEPTH: unverified blobs for the tracker's support, no detections
-        det_xy = [(d.position.x, d.position.y) for d in msg.detections
-                  if d.detector != d.DETECTOR_DEPTH]
+        det_xy = [(d.position.x, d.position.y) for d in people(msg)]
         relevant += len(must)
         tp += match(must, det_xy)
         fp += len(det_xy) - match(anyone, det_xy)

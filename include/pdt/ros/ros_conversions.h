@@ -30,6 +30,9 @@ FloorEstimate floorFromMsg(const DepthBlobArray& msg);
 
 // A detection as published (position in base_link, covariance row-major, bbox in pixels).
 DetectedPerson detectionToMsg(const PersonDetection& detection, uint32_t detection_id);
+// Appends the result's people, then its unverified blobs (DETECTOR_DEPTH), to msg.detections,
+// numbering them on from the entries already there.
+void detectionsToMsg(const PersonDetectionResult& result, DetectedPersonArray& msg);
 
 // The camera's view on the ground (DetectedPersonArray's camera_pose and fov_* fields).
 // fieldOfViewFromMsg: nullopt when the message carries none (fov_half_angle not > 0) or a
