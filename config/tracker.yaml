@@ -141,7 +141,8 @@ coast_velocity_tau: 0.5
 # An unmatched detection this close to a track updated in the same frame is a duplicate,
 # not a new person, metres (default 0.3).
 duplicate_distance: 0.3
-# A confirmed track whose last classifier-confirmed update is at most this old may be
+# A confirmed track with at least reid_min_hits hits (a colour model the gallery would
+# trust) whose last classifier-confirmed update is at most this old may be
 # updated by an unverified depth blob (person_detector.yaml emit_depth_only) in its gate,
 # once the classifier detections are assigned, and only when its colours would re-identify
 # the person (Bhattacharyya distance to the track's histogram at most
@@ -152,6 +153,13 @@ duplicate_distance: 0.3
 # as half of confirmed_timeout: long enough to bridge the classifier's typical gaps, short
 # enough that a track does not live on an object the person left).
 unverified_support_time: 1.0
+# A confirmed track is reported as a person (pdt/TrackedPerson reported; the evaluation's
+# tracker output) while matched, and while coasting until its last hit is this old: a
+# person hidden for a moment behind another or missed by the classifiers is still where the
+# track predicts. Seconds (default 0 = only tracks matched in this frame; 1.5 here, the
+# best MOTA of 0 / 0.5 / 1.0 / 1.5 / 2.0 on the SYNTHETIC training split, integrated:
+# 0.871 / 0.895 / 0.899 / 0.900 / 0.898, ID switches 19 / 11 / 7 / 7 / 7).
+report_coast_time: 1.5
 # mbot_person_estimated_data may report a coasting (unmatched, predicted) confirmed track
 # (default true); false: only tracks matched in this frame.
 estimate_includes_coasting: true

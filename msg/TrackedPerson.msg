@@ -16,3 +16,6 @@ float64 age                   # time since the track was created, seconds
 uint32 hits                   # number of frames with an associated detection, no unit
 uint32 misses                 # consecutive frames without an associated detection, no unit
 bool matched                  # true if a detection updated this track in the current frame
+# true if the tracker reports this track as a person now: confirmed, and matched within
+# tracker.yaml's report_coast_time (a coasting track bridges a short occlusion or miss)
+bool reported

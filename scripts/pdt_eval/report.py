@@ -567,9 +567,10 @@ def parser() -> argparse.ArgumentParser:
                    "with a world pose (always done on bags without one)")
     m.add_argument("--mot-dist", type=float, default=tracking.MOT_DIST,
                    help="tracking match gate, m (default 1.0)")
-    m.add_argument("--track-states", default="confirmed", type=lambda s: s.split(","),
-                   help="comma-separated track states that count as output (default confirmed;"
-                   " e.g. confirmed,coasting)")
+    m.add_argument("--track-states", default=tracking.REPORTED, type=lambda s: s.split(","),
+                   help="comma-separated track states that count as output: reported (the "
+                   "tracker's own flag, default), tentative, confirmed (matched in the frame), "
+                   "coasting")
     m.add_argument("--stamp-tol-ms", type=float, default=gtmod.STAMP_TOL_NS / 1e6,
                    help="max |stamp difference| runner frame <-> GT, ms (default 40)")
     t = p.add_argument_group("topics")

@@ -27,7 +27,7 @@ COLUMNS = {
     "detections": ["frame", "stamp_ns", "det", "layer", "confidence", "x", "y", "z", "cam_x",
                    "cam_y", "cam_z", "bbox_x", "bbox_y", "bbox_w", "bbox_h"],
     "tracks": ["frame", "stamp_ns", "track_id", "state", "x", "y", "vx", "vy", "var_x", "var_y",
-               "age", "hits", "misses", "matched"],
+               "age", "hits", "misses", "matched", "reported"],
     "timings": ["frame", "stamp_ns", "segmentation_ms", "filter_ms", "hog_ms", "haar_ms",
                 "detector_ms", "tracker_ms", "total_ms"],
     "estimate": ["frame", "stamp_ns", "found", "track_id", "x", "y", "var_x", "var_y"],
@@ -127,6 +127,8 @@ def read_run(path: str | Path) -> Run:
     if len(trk):
         trk["track_id"] = trk["track_id"].astype("int64")
         trk["matched"] = _bool_col(trk["matched"])
+        if trk["reported"].notna().any():  # runs before the tracker reported: stays NA
+            trk["reported"] = _bool_col(trk["reported"])
     for c in ("x", "y", "bbox_x", "bbox_y", "bbox_w", "bbox_h", "confidence"):
         det[c] = pd.to_numeric(det[c], errors="coerce")
     for c in ("x", "y"):

@@ -2,7 +2,9 @@
 
 Track positions are in base_link; they are taken to the world frame with the GT robot pose of
 the frame (the paper's eq. 4): q_G = R(theta_G) q_R + (x_G, y_G). Only tracks whose state is
-in `states` (default: confirmed only) count as tracker output.
+in `states` count as tracker output. The default, "reported", is the tracker's own answer
+(tracks.csv `reported`: confirmed, and matched within tracker.yaml report_coast_time); a run
+written before that column falls back to "confirmed" (matched in this frame).
 
 1. ISR-style single target (the paper's Table 1): at every runner frame with valid ISR GT
    (foundperson, foundMBOT, not the failure value), the error is ||q_G - p_G|| between the
@@ -75,9 +77,17 @@ def error_stats(err) -> dict:
                 std=float(np.std(e)), max=float(np.max(e)))
 
 
-def output_tracks(run, states=("confirmed",)) -> pd.DataFrame:
+REPORTED = "reported"
+OUTPUT = (REPORTED,)
+
+
+def output_tracks(run, states=OUTPUT) -> pd.DataFrame:
     t = run.tracks
-    return t[t["state"].isin(states)]
+    keep = t["state"].isin(states)
+    if REPORTED in states:
+        has = "reported" in t and t["reported"].notna().any()
+        keep |= t["reported"].astype(bool) if has else t["state"].eq("confirmed")
+    return t[keep]
 
 
 # ---------------------------------------------------------------- single target (ISR style)
@@ -90,7 +100,7 @@ def target_gt_from_persons(pgt: gtmod.PersonsGT, person_id: int = 0) -> pd.DataF
     return df.sort_values("stamp_ns", ignore_index=True)
 
 
-def single_target(run, target: pd.DataFrame, states=("confirmed",),
+def single_target(run, target: pd.DataFrame, states=OUTPUT,
                   tol_ns: int = gtmod.STAMP_TOL_NS) -> pd.DataFrame:
     """Per runner frame with valid target GT: stamp_ns, gt_x, gt_y, and for the 'estimate',
     'primary' and 'nearest' views {view}_x/y (world), {view}_track and {view}_err (NaN
@@ -184,7 +194,7 @@ def single_target_summary(series: pd.DataFrame) -> dict:
 
 # ---------------------------------------------------------------- every person: MOT
 
-def mot_frames(run, pgt: gtmod.PersonsGT, states=("confirmed",), max_d: float = MOT_DIST,
+def mot_frames(run, pgt: gtmod.PersonsGT, states=OUTPUT, max_d: float = MOT_DIST,
                min_vis: float = 0.1, tol_ns: int = gtmod.STAMP_TOL_NS) -> list[dict]:
     """Per evaluated frame: frame id, required GT ids and world xy, kept track ids and world
     xy (after don't-care removal), and the number of tracks removed as don't-care."""
@@ -310,7 +320,7 @@ def hota(seqs: dict[str, dict]) -> dict | None:
                 for k in ("HOTA", "DetA", "AssA", "LocA")} for n, r in res.items()}
 
 
-def tracks_world(run, poses: pd.DataFrame, states=("confirmed",),
+def tracks_world(run, poses: pd.DataFrame, states=OUTPUT,
                  tol_ns: int = gtmod.STAMP_TOL_NS) -> pd.DataFrame:
     """Output tracks with world positions wx, wy (eq. 4 with the GT robot pose nearest in
     time; poses: stamp_ns, robot_x, robot_y, robot_yaw). Tracks without a pose are dropped."""
@@ -326,7 +336,7 @@ def tracks_world(run, poses: pd.DataFrame, states=("confirmed",),
 
 # ---------------------------------------------------------------- one run
 
-def evaluate(run, pgt: gtmod.PersonsGT | None, isr: pd.DataFrame | None, states=("confirmed",),
+def evaluate(run, pgt: gtmod.PersonsGT | None, isr: pd.DataFrame | None, states=OUTPUT,
              max_d=MOT_DIST, min_vis=0.1, tol_ns=gtmod.STAMP_TOL_NS) -> dict:
     """All tracking numbers of one run; series and accumulators are kept under '_' keys."""
     out: dict = dict(states=list(states))

@@ -152,6 +152,7 @@ TrackerParams loadTrackerParams(const ParamReader& r) {
   r.get("coast_velocity_tau", l.coast_velocity_tau);
   r.get("duplicate_distance", l.duplicate_distance);
   r.get("unverified_support_time", l.unverified_support_time);
+  r.get("report_coast_time", l.report_coast_time);
   r.get("sigma_a", p.motion.sigma_a);
   r.get("initial_sigma_v", p.motion.initial_sigma_v);
   r.get("max_speed", p.motion.max_speed);

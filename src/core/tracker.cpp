@@ -128,6 +128,9 @@ const std::vector<Track>& Tracker::step(double time, const OdometryInput& odom,
   gallery_.expire(time);
   status_.deleted = static_cast<int>(before - tracks_.size());
   createTracks(dets, R, used, time);
+  for (Track& t : tracks_) {
+    t.reported = t.isConfirmed() && time - t.last_hit <= params_.lifecycle.report_coast_time;
+  }
 
   has_time_ = true;
   last_time_ = time;
@@ -148,7 +151,8 @@ void Tracker::supportWithUnverified(const Eigen::MatrixXd& cost,
   std::vector<int> rows, cols;
   for (size_t i = 0; i < tracks_.size(); ++i) {
     const Track& t = tracks_[i];
-    if (assignment[i] < 0 && t.isConfirmed() && time - t.last_verified <= support) {
+    if (assignment[i] < 0 && t.isConfirmed() && t.hits >= params_.reid.min_hits &&
+        time - t.last_verified <= support) {
       rows.push_back(static_cast<int>(i));
     }
   }

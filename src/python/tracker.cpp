@@ -39,12 +39,12 @@ struct TrackView {
   Eigen::Matrix4d covariance;
   double age = 0.0;
   int hits = 0, misses = 0;
-  bool matched = false, in_view = false;
+  bool matched = false, in_view = false, reported = false;
 };
 
 TrackView view(const Track& t, double now) {
   return TrackView{t.id, stateName(t.state), t.kf.x.head<2>(), t.kf.x.tail<2>(), t.kf.P,
-                   t.age(now), t.hits, t.misses, t.matched, t.in_view};
+                   t.age(now), t.hits, t.misses, t.matched, t.in_view, t.reported};
 }
 
 class PyTracker {
@@ -122,6 +122,8 @@ void bindTracker(py::module_& m) {
       .def_readonly("misses", &TrackView::misses, "consecutive frames without one")
       .def_readonly("matched", &TrackView::matched, "updated in this step")
       .def_readonly("in_view", &TrackView::in_view, "predicted inside the camera's view")
+      .def_readonly("reported", &TrackView::reported,
+                    "a person now: confirmed, matched within report_coast_time")
       .def("__repr__", &trackRepr);
 
   py::class_<PyTracker>(m, "_Tracker")

@@ -51,6 +51,7 @@ void fillTrackedPerson(TrackedPerson& out, const Track& t, const Eigen::Vector4d
   out.hits = t.hits;
   out.misses = t.misses;
   out.matched = t.matched;
+  out.reported = t.reported;
 }
 
 }  // namespace tracker_msgs

@@ -67,7 +67,7 @@ RunWriter::RunWriter(const std::string& dir) : dir_(dir) {
                      "frame,stamp_ns,det,layer,confidence,x,y,z,cam_x,cam_y,cam_z,bbox_x,bbox_y,"
                      "bbox_w,bbox_h");
   tracks_ = open(dir_ + "/tracks.csv",
-                 "frame,stamp_ns,track_id,state,x,y,vx,vy,var_x,var_y,age,hits,misses,matched");
+                 "frame,stamp_ns,track_id,state,x,y,vx,vy,var_x,var_y,age,hits,misses,matched,reported");
   timings_ = open(dir_ + "/timings.csv",
                   "frame,stamp_ns,segmentation_ms,filter_ms,hog_ms,haar_ms,detector_ms,"
                   "tracker_ms,total_ms");
@@ -111,9 +111,10 @@ void RunWriter::write(const FrameRecord& r, const DetectedPersonArray& dets,
   }
   for (std::size_t i = 0; i < n_tracks; ++i) {
     const Track& t = tracks[i];
-    std::fprintf(tracks_, "%llu,%llu,%u,%s,%.4f,%.4f,%.4f,%.4f,%.6g,%.6g,%.3f,%d,%d,%d\n", f, ns,
+    std::fprintf(tracks_, "%llu,%llu,%u,%s,%.4f,%.4f,%.4f,%.4f,%.6g,%.6g,%.3f,%d,%d,%d,%d\n", f, ns,
                  t.id, stateName(t.state), t.kf.x(0), t.kf.x(1), t.kf.x(2), t.kf.x(3),
-                 t.kf.P(0, 0), t.kf.P(1, 1), t.age(now), t.hits, t.misses, t.matched ? 1 : 0);
+                 t.kf.P(0, 0), t.kf.P(1, 1), t.age(now), t.hits, t.misses, t.matched ? 1 : 0,
+                 t.reported ? 1 : 0);
   }
   const StageTimes& s = r.times;
   std::fprintf(timings_, "%llu,%llu,%s,%s,%s,%s,%.3f,%.3f,%.3f\n", f, ns,

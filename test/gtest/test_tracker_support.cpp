@@ -1,6 +1,6 @@
 // Unverified depth blobs (DETECTOR_DEPTH) and the tracker, with the shipped tracker.yaml: they
-// keep a confirmed track measured for unverified_support_time after its last classifier hit,
-// when their colours would re-identify the person, and nothing else: no new track, no
+// keep a confirmed track of reid_min_hits hits measured for unverified_support_time after its
+// last classifier hit, when their colours would re-identify the person, and nothing else: no new track, no
 // tentative track confirmed, no size or colour learnt.
 #include <gtest/gtest.h>
 
@@ -101,10 +101,22 @@ TEST(TrackerSupport, ABlobOfOtherColoursGivesNoSupport) {
   EXPECT_TRUE(tracker.tracks()[0].matched);
 }
 
+// A track HOG started a few frames ago (perhaps on an object) has no trusted colour model yet.
+TEST(TrackerSupport, AYoungTrackGetsNoSupport) {
+  Tracker tracker(pdt_test::shippedConfig().tracker);
+  const int min_hits = pdt_test::shippedConfig().tracker.reid.min_hits;
+  ASSERT_GT(min_hits, 5);
+  double t = 0.0;
+  for (int k = 0; k < 5; ++k, t += kDt) tracker.step(t, still(), {at(2.0, 0.0)});
+  ASSERT_TRUE(tracker.tracks()[0].isConfirmed());
+  tracker.step(t, still(), {at(2.0, 0.05, false)});
+  EXPECT_FALSE(tracker.tracks()[0].matched);
+}
+
 TEST(TrackerSupport, ABlobTeachesNoSize) {
   Tracker tracker(pdt_test::shippedConfig().tracker);
   double t = 0.0;
-  for (int k = 0; k < 10; ++k, t += kDt) tracker.step(t, still(), {at(2.0, 0.0)});
+  for (int k = 0; k < 15; ++k, t += kDt) tracker.step(t, still(), {at(2.0, 0.0)});
   const double width = tracker.tracks()[0].size(pdt::BodyExtent::kFullBody).width;
   Detection narrow = at(2.0, 0.0, false);
   narrow.width = 0.2;  // half a body at the image's edge

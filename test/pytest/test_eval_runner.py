@@ -43,10 +43,26 @@ def test_reads_the_documented_format(tmp_path):
     assert list(r.detections["layer"]) == ["hog", "hog", "haar"]
     assert r.detections["cam_x"].isna().sum() == 2
     assert list(r.tracks["matched"]) == [True, True, False]
-    out = tracking.output_tracks(r)
+    out = tracking.output_tracks(r)  # no reported column (older runs): confirmed only
     assert list(out["track_id"]) == [7] and list(out["frame"]) == [2]
     both = tracking.output_tracks(r, ("confirmed", "coasting"))
     assert list(both["track_id"]) == [7, 8]
+
+
+REPORTED = """frame,stamp_ns,track_id,state,x,y,vx,vy,var_x,var_y,age,hits,misses,matched,reported
+1,1400000000066666667,7,tentative,2.0,0.1,0,0,0.1,0.1,0.07,1,0,1,0
+2,1400000000133333333,7,confirmed,2.0,0.1,0,0,0.1,0.1,0.13,2,0,1,1
+2,1400000000133333333,8,coasting,3.0,-1.0,,,0.5,0.5,1.0,5,2,0,1
+2,1400000000133333333,9,coasting,4.0,-1.0,,,0.5,0.5,3.0,5,30,0,0
+"""
+
+
+def test_the_tracker_reported_flag_is_the_default_output(tmp_path):
+    r = runner.read_run(write(tmp_path, tracks=REPORTED))
+    assert list(r.tracks["reported"]) == [False, True, True, False]
+    out = tracking.output_tracks(r)  # a coasting track within report_coast_time counts
+    assert list(out["track_id"]) == [7, 8]
+    assert list(tracking.output_tracks(r, ("confirmed",))["track_id"]) == [7]
 
 
 def test_variant_falls_back_to_the_folder_name_and_tracks_may_be_missing(tmp_path):

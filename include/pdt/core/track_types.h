@@ -49,6 +49,8 @@ struct Track {
   std::uint32_t hit_history = 0;  // bit k set = hit k frames ago
   bool matched = false;        // updated by a detection in the current frame
   bool in_view = true;         // predicted position inside the camera FOV (with margin)
+  // A person now: confirmed, and matched within LifecycleParams::report_coast_time.
+  bool reported = false;
   // Running averages of the matched detections' sizes, one per body extent (a track HOG
   // started keeps its full-body size while Haar updates it with upper bodies).
   std::array<BodySize, kBodyExtents> sizes;
