@@ -135,6 +135,11 @@ reid_max_appearance_distance: 0.4
 reid_reach_base: 1.0
 reid_max_speed: 1.5
 reid_min_hits: 15
+# Lost persons whose colours are within this of the best match's are told apart by where
+# they were lost (distance over reach) instead: two people in similar clothes, both lost,
+# must not swap ids on colour noise. Bhattacharyya, no unit (default 0 = colours alone
+# decide; 0.15 here, the spread of a person's own distances measured above, 0.01-0.15).
+reid_ambiguity_margin: 0.15
 # Velocity decay time constant of an unmatched confirmed track, seconds (default 0.5): a
 # lost walker's prediction stops ~tau * speed beyond the point where he was lost.
 coast_velocity_tau: 0.5

@@ -108,6 +108,7 @@ const std::vector<Track>& Tracker::step(double time, const OdometryInput& odom,
   std::vector<int> assignment = associate(cost);
   supportWithUnverified(full_cost, dets, time, assignment);
   std::vector<char> used(dets.size(), 0);
+  confirmed_now_.clear();
   for (size_t i = 0; i < tracks_.size(); ++i) {
     const int j = assignment[i];
     if (j >= 0 && tracks_[i].kf.update(dets[j].position, R[j], params_.motion)) {
@@ -117,9 +118,11 @@ const std::vector<Track>& Tracker::step(double time, const OdometryInput& odom,
       missUnmatched(tracks_[i], dt);
     }
   }
+  for (const size_t i : confirmed_now_) identifyConfirmed(tracks_[i], time);
   const size_t before = tracks_.size() + static_cast<size_t>(status_.deleted);
   tracks_.erase(std::remove_if(tracks_.begin(), tracks_.end(),
                                [&](const Track& t) {
+                                 if (t.relinked) return true;
                                  if (!shouldDelete(t, time)) return false;
                                  gallery_.remember(t);
                                  return true;
@@ -261,16 +264,32 @@ void Tracker::updateMatched(Track& t, const Detection& d, double time) {
   blendHistogram(t.histogram, d.histogram, a.model_rate);
   const LifecycleParams& l = params_.lifecycle;
   if (t.isConfirmed() || hitsInWindow(t, l.confirm_window) >= l.confirm_hits) {
-    // A new person is checked against the lost ones once, when confirmed: a tentative
-    // track's colours are too few frames to trust.
-    if (!t.isConfirmed()) {
-      if (const auto id = gallery_.claim(t, time)) {
-        t.id = *id;
-        ++status_.reidentified;
-      }
-    }
+    // A new person is checked against the lost ones once, when confirmed (a tentative
+    // track's colours are too few frames to trust), after every track has been updated.
+    if (!t.isConfirmed()) confirmed_now_.push_back(static_cast<size_t>(&t - tracks_.data()));
     t.state = TrackState::kConfirmed;
   }
+}
+
+// The lost persons a newly confirmed track may be: the gallery's, and the confirmed tracks
+// still coasting that have not been matched since this one began (one person cannot be two
+// tracks at once) and whose colour model the gallery would keep.
+void Tracker::identifyConfirmed(Track& t, double time) {
+  std::vector<LostPerson> coasting;
+  for (const Track& o : tracks_) {
+    if (&o == &t || o.matched || o.relinked || !o.isConfirmed() || !(o.last_hit < t.created) ||
+        o.hits < params_.reid.min_hits || o.histogram.empty()) {
+      continue;
+    }
+    coasting.push_back(lostPersonOf(o));
+  }
+  const auto id = gallery_.claim(t, time, coasting);
+  if (!id) return;
+  for (Track& o : tracks_) {
+    if (&o != &t && o.id == *id) o.relinked = true;
+  }
+  t.id = *id;
+  ++status_.reidentified;
 }
 
 void Tracker::missUnmatched(Track& t, double dt) {

@@ -30,6 +30,11 @@ struct ReidParams {
   double max_speed = 1.5;
   // A lost track with fewer hits has no trustworthy appearance model (default 15).
   int min_hits = 15;
+  // Lost persons whose appearance distances to the returning track are within this of the
+  // best one are told apart by where they were lost instead (distance over reach), since
+  // colours that close are the same person's frame-to-frame spread, not evidence (default 0
+  // = appearance alone decides).
+  double ambiguity_margin = 0.0;
 };
 
 struct LostPerson {
@@ -39,6 +44,9 @@ struct LostPerson {
   Eigen::Matrix4d P = Eigen::Matrix4d::Identity();
   cv::Mat histogram;
 };
+
+// What the gallery keeps of a confirmed track.
+LostPerson lostPersonOf(const Track& t);
 
 class ReidGallery {
  public:
@@ -51,7 +59,11 @@ class ReidGallery {
   // Forgets persons lost longer than `memory` before `time`.
   void expire(double time);
   // The id of the lost person that `t` (just confirmed) is, if any; that entry is removed.
-  std::optional<std::uint32_t> claim(const Track& t, double time);
+  // `coasting` are live tracks that may be the same person too (the tracker's unmatched
+  // confirmed tracks, as lostPersonOf gives them); they compete with the gallery by the
+  // same rules, and the caller retires the one whose id is returned.
+  std::optional<std::uint32_t> claim(const Track& t, double time,
+                                     const std::vector<LostPerson>& coasting = {});
 
   const std::vector<LostPerson>& lost() const { return lost_; }
   void clear() { lost_.clear(); }

@@ -51,6 +51,8 @@ struct Track {
   bool in_view = true;         // predicted position inside the camera FOV (with margin)
   // A person now: confirmed, and matched within LifecycleParams::report_coast_time.
   bool reported = false;
+  // Its person came back as a new track, which took this id: deleted at the step's end.
+  bool relinked = false;
   // Running averages of the matched detections' sizes, one per body extent (a track HOG
   // started keeps its full-body size while Haar updates it with upper bodies).
   std::array<BodySize, kBodyExtents> sizes;

@@ -115,6 +115,7 @@ class Tracker {
   void supportWithUnverified(const Eigen::MatrixXd& cost, const std::vector<Detection>& dets,
                              double time, std::vector<int>& assignment) const;
   void updateMatched(Track& t, const Detection& d, double time);
+  void identifyConfirmed(Track& t, double time);
   void missUnmatched(Track& t, double dt);
   void createTracks(const std::vector<Detection>& dets, const std::vector<Eigen::Matrix2d>& R,
                     const std::vector<char>& used, double time);
@@ -123,6 +124,7 @@ class Tracker {
 
   TrackerParams params_;
   std::vector<Track> tracks_;
+  std::vector<size_t> confirmed_now_;  // tracks confirmed in this step, identified after it
   ReidGallery gallery_;
   StepStatus status_;
   std::uint32_t next_id_ = 1;
