@@ -140,6 +140,14 @@ reid_min_hits: 15
 # must not swap ids on colour noise. Bhattacharyya, no unit (default 0 = colours alone
 # decide; 0.15 here, the spread of a person's own distances measured above, 0.01-0.15).
 reid_ambiguity_margin: 0.15
+# A newly confirmed track may also be a person whose old track is still alive, coasting on a
+# prediction that drifted away from them: if that track has not been matched since the new
+# one began (one person cannot be two tracks at once), has reid_min_hits hits, and passes
+# the same colour, reach and ambiguity rules, the new track takes its id and the old track
+# is retired. Not while the robot's motion since the new track began is unmeasured (no
+# odometry, or a pose extrapolated more than 0.1 s past the newest message): the next
+# message may bring the old track back onto its person (default false).
+reid_relink_coasting: true
 # Velocity decay time constant of an unmatched confirmed track, seconds (default 0.5): a
 # lost walker's prediction stops ~tau * speed beyond the point where he was lost.
 coast_velocity_tau: 0.5
@@ -166,5 +174,6 @@ unverified_support_time: 1.0
 # 0.871 / 0.895 / 0.899 / 0.900 / 0.898, ID switches 19 / 11 / 7 / 7 / 7).
 report_coast_time: 1.5
 # mbot_person_estimated_data may report a coasting (unmatched, predicted) confirmed track
-# (default true); false: only tracks matched in this frame.
+# while the tracker reports it (report_coast_time) (default true); false: only tracks
+# matched in this frame.
 estimate_includes_coasting: true

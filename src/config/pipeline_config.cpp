@@ -150,6 +150,7 @@ TrackerParams loadTrackerParams(const ParamReader& r) {
   r.get("reid_max_speed", g.max_speed);
   r.get("reid_min_hits", g.min_hits);
   r.get("reid_ambiguity_margin", g.ambiguity_margin);
+  r.get("reid_relink_coasting", g.relink_coasting);
   r.get("coast_velocity_tau", l.coast_velocity_tau);
   r.get("duplicate_distance", l.duplicate_distance);
   r.get("unverified_support_time", l.unverified_support_time);

@@ -47,6 +47,7 @@ OdometryInput OdometryHistory::at(double t) const {
   const Stamped& newest = poses_.back();
   if (t > newest.t) {
     const double ahead = t - newest.t;
+    out.ahead = ahead;
     if (newest.twist && ahead <= params_.extrapolate_time) {
       out.pose = integrate(newest.pose, *newest.twist, ahead);
       out.valid = true;

@@ -58,6 +58,7 @@ void Tracker::reset() {
   gallery_.clear();
   has_time_ = false;
   last_odom_ = OdometryInput();
+  last_unmeasured_ego_ = -std::numeric_limits<double>::infinity();
   status_ = StepStatus();
 }
 
@@ -231,6 +232,13 @@ void Tracker::predictAll(double time, double dt, const OdometryInput& odom) {
       }
     }
   }
+  // Past a frame or two of a 15-30 Hz camera, an extrapolated or held pose is a guess that
+  // the next odometry message corrects; normal odometry (>= 20 Hz) is never that far behind.
+  constexpr double kMaxOdometryAhead = 0.1;
+  if (params_.ego_motion && has_time_ &&
+      (!status_.ego_motion_applied || !(odom.ahead <= kMaxOdometryAhead))) {
+    last_unmeasured_ego_ = time;
+  }
   if (status_.ego_motion_applied) gallery_.compensate(u);
   const OdometryNoise* noise = params_.odometry_noise_enabled ? &params_.odometry_noise : nullptr;
   for (Track& t : tracks_) {
@@ -275,9 +283,12 @@ void Tracker::updateMatched(Track& t, const Detection& d, double time) {
 // still coasting that have not been matched since this one began (one person cannot be two
 // tracks at once) and whose colour model the gallery would keep.
 void Tracker::identifyConfirmed(Track& t, double time) {
+  // Unmeasured ego-motion since the new track began may have moved the old track off its
+  // person, and the next odometry message would move it back: then it is no lost person.
+  const bool relink = params_.reid.relink_coasting && last_unmeasured_ego_ < t.created;
   std::vector<LostPerson> coasting;
   for (const Track& o : tracks_) {
-    if (&o == &t || o.matched || o.relinked || !o.isConfirmed() || !(o.last_hit < t.created) ||
+    if (!relink || &o == &t || o.matched || o.relinked || !o.isConfirmed() || !(o.last_hit < t.created) ||
         o.hits < params_.reid.min_hits || o.histogram.empty()) {
       continue;
     }

@@ -44,9 +44,12 @@ FrameOutcome TrackingSession::process(const DetectedPersonArray& msg, const Odom
 MBOTpersonGTDataPtr TrackingSession::estimate(const std_msgs::Header& header) const {
   const Track* engaged = findTrack(tracker_->tracks(), engaged_id_);
   const bool coasting_ok = options_.estimate_includes_coasting;
+  // A coasting track only while the tracker still reports it (report_coast_time): past it
+  // the prediction is a guess, not where the person is.
   const bool report = engaged != nullptr &&
                       (engaged->state == TrackState::kConfirmed ||
-                       (coasting_ok && engaged->state == TrackState::kCoasting));
+                       (coasting_ok && engaged->state == TrackState::kCoasting &&
+                        engaged->reported));
   auto out = boost::make_shared<MBOTpersonGTData>();
   out->header = header;
   out->foundMBOT = true;

@@ -27,6 +27,8 @@ TEST(OdometryHistory, HeldWhileFreshThenInvalid) {
   h.add(2.0, pdt::Pose2D{1.0, 0.0, 0.0});
   EXPECT_TRUE(h.at(2.4).valid);
   EXPECT_DOUBLE_EQ(h.at(2.4).pose.x, 1.0);
+  EXPECT_NEAR(h.at(2.4).ahead, 0.4, 1e-12);  // held: how far past the newest message
+  EXPECT_DOUBLE_EQ(h.at(1.5).ahead, 0.0);    // interpolated: measured
   EXPECT_FALSE(h.at(2.6).valid);   // stale
   EXPECT_FALSE(h.at(0.9).valid);   // before the first message
   EXPECT_FALSE(pdt::OdometryHistory().at(1.0).valid);

@@ -75,30 +75,34 @@ Detection at(double x, double y, const cv::Mat& colours) {
   return d;
 }
 
-OdometryInput still() {
+OdometryInput still(double ahead = 0.0) {
   OdometryInput o;
   o.valid = true;
+  o.ahead = ahead;
   return o;
 }
 
 // Seen for 2 s at (3, 0); then nobody there, and from 0.5 s later someone 1.5 m aside (out
 // of the coasting track's gate, within the reach), in `colours`; `stays` keeps a person at
 // (3, 0) too. Returns the ids alive at the end and the first person's id.
+// `odometry_ahead`: how far past the newest odometry message the poses of the steps after
+// the first person's last hit are (a slow or late odometry driver).
 std::pair<std::vector<std::uint32_t>, std::uint32_t> comeBack(const cv::Mat& colours,
-                                                              bool stays) {
+                                                              bool stays,
+                                                              double odometry_ahead = 0.0) {
   Tracker tracker(pdt_test::shippedConfig().tracker);
   const cv::Mat first = pdt_test::hueHistogram(1);
   double t = 0.0;
   for (int k = 0; k < 30; ++k, t += kDt) tracker.step(t, still(), {at(3.0, 0.0, first)});
   const std::uint32_t id = tracker.tracks().at(0).id;
   for (int k = 0; k < 7; ++k, t += kDt) {
-    tracker.step(t, still(), stays ? std::vector<Detection>{at(3.0, 0.0, first)}
-                                   : std::vector<Detection>{});
+    tracker.step(t, still(odometry_ahead), stays ? std::vector<Detection>{at(3.0, 0.0, first)}
+                                                 : std::vector<Detection>{});
   }
   for (int k = 0; k < 10; ++k, t += kDt) {
     std::vector<Detection> dets{at(3.0, 1.5, colours)};
     if (stays) dets.push_back(at(3.0, 0.0, first));
-    tracker.step(t, still(), dets);
+    tracker.step(t, still(odometry_ahead), dets);
   }
   std::vector<std::uint32_t> ids;
   for (const pdt::Track& tr : tracker.tracks()) {
@@ -111,6 +115,16 @@ TEST(Relink, APersonWhoseTrackStillCoastsTakesItsIdBack) {
   const auto [ids, id] = comeBack(pdt_test::hueHistogram(1), false);
   ASSERT_EQ(ids.size(), 1u);  // the coasting track is retired, not kept beside it
   EXPECT_EQ(ids[0], id);
+}
+
+// A pose extrapolated 0.5 s past the newest odometry message: the old track may be off its
+// person only until the next message corrects the robot's motion, so it is kept.
+TEST(Relink, NotWhileTheRobotsMotionIsUnmeasured) {
+  ASSERT_TRUE(pdt_test::shippedConfig().tracker.reid.relink_coasting);
+  const auto [ids, id] = comeBack(pdt_test::hueHistogram(1), false, 0.5);
+  ASSERT_EQ(ids.size(), 2u);
+  EXPECT_EQ(ids[0], id);
+  EXPECT_NE(ids[1], id);
 }
 
 TEST(Relink, OtherColoursGetANewIdAndTheOldTrackCoastsOn) {

@@ -126,18 +126,28 @@ TEST(TrackingSession, EstimateKeepsTheEngagedPersonThroughACrossingThenTheNeares
 
   // a leaves the detections and is deleted (confirmed_timeout in view); until then the
   // engaged id stays a's. Then b (nearest) is engaged, although c has more hits.
+  // With coasting on, a's prediction is the estimate while the tracker reports a
+  // (report_coast_time), then "not found" until the deletion.
   bool deleted = false;
+  int predicted = 0, unreported = 0;
   for (int i = 0; i < 120 && !deleted; ++i) {
     s.step({b1, c});
-    deleted = pdt::findTrack(s.with_coasting.tracker().tracks(), id_a) == nullptr;
+    const Track* ta = pdt::findTrack(s.with_coasting.tracker().tracks(), id_a);
+    deleted = ta == nullptr;
     if (!deleted) {
       ASSERT_EQ(s.with_coasting.engagedId(), id_a);
       bool found = true;
       estimated(s.without_coasting, &found);
       EXPECT_FALSE(found) << "a coasts: not reported, and b is not reported instead";
+      estimated(s.with_coasting, &found);
+      EXPECT_EQ(found, ta->reported) << "frame " << i << " after a left";
+      predicted += found ? 1 : 0;
+      unreported += found ? 0 : 1;
     }
   }
   ASSERT_TRUE(deleted);
+  EXPECT_GT(predicted, 0);
+  EXPECT_GT(unreported, 0);
   EXPECT_GT(hitsOf(s.with_coasting, id_c), hitsOf(s.with_coasting, id_b));
   EXPECT_EQ(s.with_coasting.engagedId(), id_b);
   EXPECT_EQ(s.without_coasting.engagedId(), idNear(s.without_coasting, b1));

@@ -35,6 +35,10 @@ struct ReidParams {
   // colours that close are the same person's frame-to-frame spread, not evidence (default 0
   // = appearance alone decides).
   double ambiguity_margin = 0.0;
+  // A newly confirmed track may also be a person whose old track is still alive, coasting on
+  // a prediction that drifted away from them (Tracker: the new track takes that id and the
+  // old one is retired; default false).
+  bool relink_coasting = false;
 };
 
 struct LostPerson {

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include "pdt/core/ego_motion.h"
@@ -83,6 +84,9 @@ struct TrackerParams {
 struct OdometryInput {
   Pose2D pose;
   bool valid = false;
+  // s past the newest odometry message (the pose extrapolated or held; 0 = measured or
+  // interpolated): a later message may still correct it.
+  double ahead = 0.0;
 };
 
 class Tracker {
@@ -132,6 +136,9 @@ class Tracker {
   double last_time_ = 0.0;
   OdometryInput last_odom_;
   double last_odom_time_ = 0.0;  // s, the step that last_odom_ is the pose of
+  // s, the last step whose ego-motion was not measured (no odometry, a jump, or a pose more
+  // than kMaxOdometryAhead past the newest message); -inf = none.
+  double last_unmeasured_ego_ = -std::numeric_limits<double>::infinity();
 };
 
 // A track's state in a fixed frame (e.g. odom, REP 105) given the robot's pose in it.
