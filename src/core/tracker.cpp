@@ -288,8 +288,8 @@ void Tracker::identifyConfirmed(Track& t, double time) {
   const bool relink = params_.reid.relink_coasting && last_unmeasured_ego_ < t.created;
   std::vector<LostPerson> coasting;
   for (const Track& o : tracks_) {
-    if (!relink || &o == &t || o.matched || o.relinked || !o.isConfirmed() || !(o.last_hit < t.created) ||
-        o.hits < params_.reid.min_hits || o.histogram.empty()) {
+    if (!relink || &o == &t || o.matched || o.relinked || !o.isConfirmed() ||
+        !(o.last_hit < t.created) || o.hits < params_.reid.min_hits || o.histogram.empty()) {
       continue;
     }
     coasting.push_back(lostPersonOf(o));

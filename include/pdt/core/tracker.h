@@ -43,10 +43,10 @@ struct LifecycleParams {
   // verified detections have been assigned, when the blob's colours would re-identify the
   // person (ReidParams::max_appearance_distance) and the track has ReidParams::min_hits
   // hits, the frames its colour model needs before the gallery trusts it (a false track
-  // HOG started for a few frames on an object must not live on that object's blob). A person half out of the image or turned
-  // away stays a blob of the right size where the track predicts it while HOG and Haar miss
-  // them; the bound keeps a track from living on a static object the person left
-  // (default 0 = off).
+  // HOG started for a few frames on an object must not live on that object's blob). A
+  // person half out of the image or turned away stays a blob of the right size where the
+  // track predicts it while HOG and Haar miss them; the bound keeps a track from living on
+  // a static object the person left (default 0 = off).
   double unverified_support_time = 0.0;
   // s: a confirmed track is reported as a person (Track::reported) while matched, and while
   // coasting until its last hit is this old: a person hidden for a moment behind another or
