@@ -15,6 +15,13 @@ hog:
   hit_threshold: 0.6
   # Skip the remaining scales after a person hit (default true).
   stop_at_first_hit: true
+  # The other scales (0.9 and 1.1 of the expected body height) are tried only when the
+  # expected scale's window scored at least this, SVM margin units (default -.inf: always).
+  # -1.0 here, 1.6 below the lowest margin any layer uses (head_shoulders'
+  # min_hog_margin_uncut, 0.0): it skips 48 % of the HOG windows. Chosen on the TRAINING
+  # split (14 bags, one run each): -1.0 / -1.5 / -2.0 / off gave the same TP (6684), FP
+  # 87 / 89 / 89 / 89, and the same MOTA, IDF1 and ID switches.
+  other_scales_min_score: -1.0
   # Window positions searched each side of the expected spot, in 8-px strides (default 0).
   search_strides: 0
 haar:

@@ -202,6 +202,7 @@ PersonDetectorParams loadPersonDetectorParams(const ParamReader& r) {
   r.get("hog/model_path", p.hog.model_path);
   r.get("hog/hit_threshold", p.hog.hit_threshold);
   r.get("hog/stop_at_first_hit", p.hog.stop_at_first_hit);
+  r.get("hog/other_scales_min_score", p.hog.other_scales_min_score);
   r.get("hog/search_strides", p.hog.search_strides);
   r.get("haar/cascade_path", p.haar.cascade_path);
   r.get("haar/asynchronous", p.haar.asynchronous);

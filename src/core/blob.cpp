@@ -89,7 +89,12 @@ BorderContact borderContact(const cv::Mat& depth, const cv::Rect& bbox) {
 }
 
 std::vector<Blob> extractBlobs(const SegmentationResult& seg) {
-  std::vector<Accumulator> acc(static_cast<size_t>(seg.num_regions) + 1);
+  return extractBlobs(seg, std::vector<uint8_t>(static_cast<size_t>(seg.num_regions) + 1, 1));
+}
+
+std::vector<Blob> extractBlobs(const SegmentationResult& seg, const std::vector<uint8_t>& wanted) {
+  const int n = std::min(seg.num_regions, static_cast<int>(wanted.size()) - 1);
+  std::vector<Accumulator> acc(static_cast<size_t>(std::max(n, 0)) + 1);
   const BlobAxes ax = blobAxes(seg.floor);
   const int s = seg.downsample;
   const double px_area = static_cast<double>(s) * s / (seg.intrinsics.fx * seg.intrinsics.fy);
@@ -97,7 +102,7 @@ std::vector<Blob> extractBlobs(const SegmentationResult& seg) {
     const int* l = seg.labels.ptr<int>(r);
     const cv::Vec3f* row = seg.points.ptr<cv::Vec3f>(r);
     for (int c = 0; c < seg.labels.cols; ++c) {
-      if (l[c] <= 0 || l[c] > seg.num_regions) continue;
+      if (l[c] <= 0 || l[c] > n || !wanted[l[c]]) continue;
       Accumulator& a = acc[l[c]];
       const Eigen::Vector3f p(row[c][0], row[c][1], row[c][2]);
       a.umin = std::min(a.umin, c);
@@ -114,7 +119,7 @@ std::vector<Blob> extractBlobs(const SegmentationResult& seg) {
   }
   std::vector<Blob> blobs;
   const float nan = std::numeric_limits<float>::quiet_NaN();
-  for (int k = 1; k <= seg.num_regions; ++k) {
+  for (int k = 1; k <= n; ++k) {
     Accumulator& a = acc[k];
     if (a.up.empty()) continue;
     Blob b;

@@ -120,15 +120,33 @@ int splitBlob(SegmentationResult& seg, const Blob& blob, const BlobFilterParams&
 BlobFilterResult filterBlobs(SegmentationResult& seg, const BlobFilterParams& params) {
   BlobFilterResult res;
   std::vector<Blob> blobs = extractBlobs(seg);
+  const int unsplit_regions = seg.num_regions;
+  std::vector<uint8_t> changed(static_cast<size_t>(unsplit_regions) + 1, 0);
   for (const Blob& b : blobs) {
     const BlobRejection why = checkBlob(b, params);
     const bool may_split = why == BlobRejection::kNone || why == BlobRejection::kTooWide;
     if (may_split && b.width > params.split_width && b.width <= params.max_group_width &&
         splitBlob(seg, b, params) > 1) {
       ++res.split_blobs;
+      changed[b.label] = 1;
     }
   }
-  if (res.split_blobs > 0) blobs = extractBlobs(seg);
+  if (res.split_blobs > 0) {
+    // Only the split blobs and their new parts are measured again; the rest keep their
+    // statistics, in label order as extractBlobs gives them.
+    changed.resize(static_cast<size_t>(seg.num_regions) + 1, 1);
+    std::vector<Blob> remeasured = extractBlobs(seg, changed);
+    std::vector<Blob> merged;
+    merged.reserve(blobs.size() + remeasured.size());
+    for (const Blob& b : blobs) {
+      if (!changed[b.label]) merged.push_back(b);
+    }
+    merged.insert(merged.end(), remeasured.begin(), remeasured.end());
+    std::stable_sort(merged.begin(), merged.end(),
+                     [](const Blob& a, const Blob& b) { return a.label < b.label; });
+    for (size_t i = 0; i < merged.size(); ++i) merged[i].id = static_cast<uint32_t>(i);
+    blobs = std::move(merged);
+  }
   for (Blob& b : blobs) {
     const BlobRejection why = checkBlob(b, params);
     if (why == BlobRejection::kNone) {

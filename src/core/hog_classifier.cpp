@@ -147,6 +147,7 @@ std::optional<HogHit> HogClassifier::classify(const cv::Mat& bgr, const PersonWi
         best = hit;
       }
       if (params_.stop_at_first_hit && best->score > params_.hit_threshold) break;
+      if (scale == params_.scales.front() && best->score < params_.other_scales_min_score) break;
       continue;
     }
     for (const cv::HOGDescriptor& hog : hogs_) {
@@ -169,6 +170,9 @@ std::optional<HogHit> HogClassifier::classify(const cv::Mat& bgr, const PersonWi
     // Scales are tried in order (expected size first): once one window is a person, the
     // other scales would only refine the score, and HOG is the detector's largest cost.
     if (params_.stop_at_first_hit && best && best->score > params_.hit_threshold) break;
+    if (scale == params_.scales.front() && best && best->score < params_.other_scales_min_score) {
+      break;
+    }
   }
   if (best) best->person = best->score > params_.hit_threshold;
   return best;

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <random>
 
 namespace pdt {
@@ -130,6 +131,18 @@ std::optional<PlaneFit> fitFloor(const cv::Mat& points, const FloorParams& param
 
 namespace {
 
+// out[c] = 255 where row[c] is a candidate with depth inside the plane's inlier band
+// (planeInlier), else 0; no branches, so the loop vectorises.
+void markPlaneBand(const cv::Vec3f* row, const uchar* cand, int cols, const FloorPlane& pl,
+                   const PlaneRansacParams& rp, uchar* out) {
+  for (int c = 0; c < cols; ++c) {
+    const Eigen::Vector3f p(row[c][0], row[c][1], row[c][2]);
+    const float band = rp.inlier_base + rp.inlier_sigmas * depthSigma(p.z());
+    const bool in = (cand[c] != 0) & (p.z() > 0.0f) & (std::abs(pl.height(p)) < band);
+    out[c] = static_cast<uchar>(-static_cast<int>(in));
+  }
+}
+
 // Within `roi`, the connected pieces of `inliers` (8-connected; none reach outside the roi)
 // that are larger than a group of people could be are set in `wall_mask`; returns the
 // pixels newly set. Only large connected pieces of the plane are wall: people at a common
@@ -164,16 +177,17 @@ int markWallPieces(const cv::Mat& points, const cv::Mat& inliers, const cv::Rect
                    hi_v[k] - lo_v[k] >= params.min_height;
     }
   }
+  // 255 per wall piece, 0 for the rest and for label 0: the mask pass then has no branches.
+  std::vector<uchar> wall_of(n, 0);
+  for (int k = 1; k < n; ++k) wall_of[k] = is_wall[k] ? 255 : 0;
   int total = 0;
   for (int r = roi.y; r < roi.br().y; ++r) {
     const int* l = cc.ptr<int>(r - roi.y);
-    uchar* o = wall_mask.ptr<uchar>(r);
-    for (int c = roi.x; c < roi.br().x; ++c) {
-      const int k = l[c - roi.x];
-      if (k && is_wall[k] && !o[c]) {
-        o[c] = 255;
-        ++total;
-      }
+    uchar* o = wall_mask.ptr<uchar>(r) + roi.x;
+    for (int c = 0; c < roi.width; ++c) {
+      const uchar w = wall_of[l[c]];
+      total += (w & ~o[c]) != 0;
+      o[c] |= w;
     }
   }
   return total;
@@ -204,27 +218,28 @@ int findWalls(const cv::Mat& points, const cv::Mat& candidates, const Eigen::Vec
                              [&](const Eigen::Vector3f& p) { return planeInlier(pl, p, params.ransac); }),
               pts.end());
   }
-  // Then every plane's inlier mask in one pass, so the points are read once rather than once
-  // per plane, with each plane's inlier bounding box: components, statistics and the mask
-  // only look inside it.
+  // Then every plane's inlier mask, with each plane's inlier bounding box: components,
+  // statistics and the mask only look inside it.
   std::vector<cv::Mat> inliers(planes.size());
   std::vector<int> r0(planes.size(), points.rows), r1(planes.size(), -1),
       c0(planes.size(), points.cols), c1(planes.size(), -1);
-  for (cv::Mat& m : inliers) m = cv::Mat::zeros(points.size(), CV_8UC1);
+  for (cv::Mat& m : inliers) m.create(points.size(), CV_8UC1);  // every pixel is written
+  // Row by row (the row stays in cache), plane by plane, without branches so that the
+  // compiler vectorises the test: most pixels are wall candidates, and this pass was half of
+  // findWalls. The boxes are merged once per row from the row's first and last inlier.
   for (int r = 0; r < points.rows; ++r) {
     const cv::Vec3f* row = points.ptr<cv::Vec3f>(r);
     const uchar* cand = candidates.ptr<uchar>(r);
-    for (int c = 0; c < points.cols; ++c) {
-      const Eigen::Vector3f p(row[c][0], row[c][1], row[c][2]);
-      if (!cand[c] || !(p.z() > 0.0f)) continue;
-      for (size_t i = 0; i < planes.size(); ++i) {
-        if (!planeInlier(planes[i], p, params.ransac)) continue;
-        inliers[i].ptr<uchar>(r)[c] = 255;
-        r0[i] = std::min(r0[i], r);
-        r1[i] = std::max(r1[i], r);
-        c0[i] = std::min(c0[i], c);
-        c1[i] = std::max(c1[i], c);
-      }
+    for (size_t i = 0; i < planes.size(); ++i) {
+      uchar* m = inliers[i].ptr<uchar>(r);
+      markPlaneBand(row, cand, points.cols, planes[i], params.ransac, m);
+      const void* first = std::memchr(m, 255, points.cols);
+      if (!first) continue;
+      const void* last = memrchr(m, 255, points.cols);  // glibc, as memchr from the end
+      r0[i] = std::min(r0[i], r);
+      r1[i] = r;
+      c0[i] = std::min(c0[i], static_cast<int>(static_cast<const uchar*>(first) - m));
+      c1[i] = std::max(c1[i], static_cast<int>(static_cast<const uchar*>(last) - m));
     }
   }
   int total = 0;

@@ -1,6 +1,7 @@
 // Blob statistics and the human-statistics blob filter on synthetic scenes.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -134,6 +135,36 @@ TEST(BlobFilter, OnePersonIsNotSplit) {
   const auto res = filterScene(scene);
   EXPECT_EQ(res.split_blobs, 0);
   EXPECT_EQ(res.accepted.size(), 1u);
+}
+
+// After a split only the split blob and its parts are measured again: every blob the filter
+// returns equals the one a full extractBlobs gives on the relabelled segmentation.
+TEST(BlobFilter, SplitBlobsAreMeasuredAsAFullExtractWould) {
+  pdt_test::Scene scene;
+  scene.addPerson(3.0f, 0.22f, 1.78f);
+  scene.addPerson(3.0f, -0.22f, 1.70f);  // split by the filter
+  scene.addPerson(4.5f, 1.2f, 1.65f);    // kept whole
+  scene.boxes.push_back({{2.5f, -1.6f, 0.0f}, {2.9f, -1.0f, 0.8f}});  // rejected
+  pdt::SegmentationParams params;
+  pdt::SegmentationResult seg;
+  pdt::segmentDepth(pdt_test::renderDepth(scene, kK, kMount), kK, params, kMount, seg);
+  const auto res = pdt::filterBlobs(seg, pdt::BlobFilterParams{});
+  ASSERT_EQ(res.split_blobs, 1);
+  const std::vector<pdt::Blob> full = pdt::extractBlobs(seg);
+  ASSERT_EQ(res.accepted.size() + res.rejected.size(), full.size());
+  std::vector<pdt::Blob> got(res.accepted.begin(), res.accepted.end());
+  for (const auto& r : res.rejected) got.push_back(r.blob);
+  for (const pdt::Blob& b : full) {
+    const auto same = std::find_if(got.begin(), got.end(),
+                                   [&](const pdt::Blob& g) { return g.label == b.label; });
+    ASSERT_NE(same, got.end()) << "label " << b.label;
+    EXPECT_EQ(same->bbox, b.bbox);
+    EXPECT_EQ(same->centroid, b.centroid);
+    EXPECT_EQ(same->width, b.width);
+    EXPECT_EQ(same->height, b.height);
+    EXPECT_EQ(same->point_count, b.point_count);
+    EXPECT_EQ(same->area, b.area);
+  }
 }
 
 }  // namespace

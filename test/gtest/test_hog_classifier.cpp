@@ -163,4 +163,28 @@ TEST_F(RealFrame, OneWindowScoreEqualsOpenCvDetect) {
   EXPECT_EQ(compared, 6);
 }
 
+// other_scales_min_score: below it at the first scale, the other scales are not tried (the
+// best is then the first scale's window); above it they are, as without the key.
+TEST_F(RealFrame, OtherScalesOnlyAboveTheirMinimum) {
+  pdt::HogParams p;
+  p.stop_at_first_hit = false;
+  const pdt::HogClassifier every_scale(p);
+  pdt::HogParams first_only_p = p;
+  first_only_p.scales = {p.scales.front()};
+  const pdt::HogClassifier first_only(first_only_p);
+  cv::Mat noise(480, 640, CV_8UC3);
+  cv::RNG rng(11);
+  rng.fill(noise, cv::RNG::NORMAL, cv::Scalar::all(128), cv::Scalar::all(40));
+  const pdt::PersonWindow w = windowOnPclFloor({0.0f, 0.20f, 3.5f}, 1.75f);
+  const auto first = first_only.classify(noise, w);
+  const auto all = every_scale.classify(noise, w);
+  ASSERT_TRUE(first && all);
+  ASSERT_GT(all->score, first->score) << "another scale must score higher for this test";
+  pdt::HogParams skip_p = p;
+  skip_p.other_scales_min_score = first->score + 0.01;
+  EXPECT_EQ(pdt::HogClassifier(skip_p).classify(noise, w)->score, first->score);
+  skip_p.other_scales_min_score = first->score - 0.01;
+  EXPECT_EQ(pdt::HogClassifier(skip_p).classify(noise, w)->score, all->score);
+}
+
 }  // namespace

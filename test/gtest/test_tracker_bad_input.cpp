@@ -7,6 +7,7 @@
 
 #include "pdt/core/tracker.h"
 #include "shipped_config.h"
+#include "tracker_inputs.h"
 
 namespace {
 
@@ -14,13 +15,7 @@ using pdt::Detection;
 using pdt::OdometryInput;
 using pdt::Tracker;
 
-Detection at(double x, double y) {
-  Detection d;
-  d.position = {x, y};
-  d.width = 0.5;
-  d.height = 1.75;
-  return d;
-}
+Detection at(double x, double y) { return pdt_test::detectionAt(x, y); }
 
 OdometryInput odom(double x, double y, double yaw) {
   OdometryInput o;

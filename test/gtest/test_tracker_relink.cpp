@@ -5,6 +5,7 @@
 
 #include "pdt/core/tracker.h"
 #include "shipped_config.h"
+#include "tracker_inputs.h"
 #include "tracker_sim.h"
 
 namespace {
@@ -67,20 +68,10 @@ TEST(ReidAmbiguity, ClearlyBetterColoursStillWin) {
 }
 
 Detection at(double x, double y, const cv::Mat& colours) {
-  Detection d;
-  d.position = {x, y};
-  d.width = 0.5;
-  d.height = 1.75;
-  d.histogram = colours;
-  return d;
+  return pdt_test::detectionAt(x, y, colours);
 }
 
-OdometryInput still(double ahead = 0.0) {
-  OdometryInput o;
-  o.valid = true;
-  o.ahead = ahead;
-  return o;
-}
+OdometryInput still(double ahead = 0.0) { return pdt_test::stillOdometry(ahead); }
 
 // Seen for 2 s at (3, 0); then nobody there, and from 0.5 s later someone 1.5 m aside (out
 // of the coasting track's gate, within the reach), in `colours`; `stays` keeps a person at

@@ -4,6 +4,7 @@
 
 #include "pdt/core/tracker.h"
 #include "shipped_config.h"
+#include "tracker_inputs.h"
 
 namespace {
 
@@ -13,19 +14,9 @@ using pdt::Tracker;
 
 constexpr double kDt = 1.0 / 15.0;
 
-Detection at(double x, double y) {
-  Detection d;
-  d.position = {x, y};
-  d.width = 0.5;
-  d.height = 1.75;
-  return d;
-}
+Detection at(double x, double y) { return pdt_test::detectionAt(x, y); }
 
-OdometryInput still() {
-  OdometryInput o;
-  o.valid = true;
-  return o;
-}
+OdometryInput still() { return pdt_test::stillOdometry(); }
 
 double reportTime() { return pdt_test::shippedConfig().tracker.lifecycle.report_coast_time; }
 

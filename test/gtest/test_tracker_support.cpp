@@ -6,6 +6,7 @@
 
 #include "pdt/core/tracker.h"
 #include "shipped_config.h"
+#include "tracker_inputs.h"
 
 namespace {
 
@@ -23,20 +24,10 @@ cv::Mat colours(int bin) {
 }
 
 Detection at(double x, double y, bool verified = true, int colour_bin = 10) {
-  Detection d;
-  d.position = {x, y};
-  d.width = 0.5;
-  d.height = 1.75;
-  d.verified = verified;
-  d.histogram = colours(colour_bin);
-  return d;
+  return pdt_test::detectionAt(x, y, colours(colour_bin), verified);
 }
 
-OdometryInput still() {
-  OdometryInput o;
-  o.valid = true;
-  return o;
-}
+OdometryInput still() { return pdt_test::stillOdometry(); }
 
 double supportTime() { return pdt_test::shippedConfig().tracker.lifecycle.unverified_support_time; }
 

@@ -50,5 +50,7 @@ BorderContact borderContact(const cv::Mat& depth, const cv::Rect& bbox);
 
 // One blob per label 1..seg.num_regions that has pixels, ordered by label.
 std::vector<Blob> extractBlobs(const SegmentationResult& seg);
+// The same for the labels l with wanted[l] != 0 only (labels past wanted.size() are skipped).
+std::vector<Blob> extractBlobs(const SegmentationResult& seg, const std::vector<uint8_t>& wanted);
 
 }  // namespace pdt

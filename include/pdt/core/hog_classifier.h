@@ -7,6 +7,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/objdetect.hpp>
 
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -29,6 +30,10 @@ struct HogParams {
   // Tried in this order; with stop_at_first_hit the rest are skipped after a person hit.
   std::vector<float> scales{1.0f, 0.9f, 1.1f};
   bool stop_at_first_hit = true;  // (default true)
+  // The other scales are tried only when the first scale's best window scored at least
+  // this, SVM margin units (default -inf: always). A window far below every threshold at
+  // the expected size is not brought above them by a 10 % size change.
+  double other_scales_min_score = -std::numeric_limits<double>::infinity();
   // Window positions searched each side of the expected spot, in block strides (8 window
   // px). Default 0: measured on synthetic validation frames, +-2 strides let the window of
   // a background strip between two people slide onto one of them (FP 79 -> 8 at 0, same
