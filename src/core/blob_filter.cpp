@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
+#include <string>
 
 namespace pdt {
 
@@ -117,9 +119,26 @@ int splitBlob(SegmentationResult& seg, const Blob& blob, const BlobFilterParams&
   return static_cast<int>(cuts.size()) + 1;
 }
 
+bool measuredBlobsFit(const SegmentationResult& seg, const std::vector<Blob>& measured) {
+  if (static_cast<int>(measured.size()) != seg.num_regions) return false;
+  for (size_t i = 0; i < measured.size(); ++i) {
+    if (measured[i].label != static_cast<int>(i) + 1) return false;
+  }
+  return true;
+}
+
 BlobFilterResult filterBlobs(SegmentationResult& seg, const BlobFilterParams& params) {
+  return filterBlobs(seg, params, extractBlobs(seg));
+}
+
+BlobFilterResult filterBlobs(SegmentationResult& seg, const BlobFilterParams& params,
+                             std::vector<Blob> blobs) {
+  if (!measuredBlobsFit(seg, blobs)) {
+    throw std::invalid_argument("filterBlobs: " + std::to_string(blobs.size()) +
+                                " measured blobs do not match the " +
+                                std::to_string(seg.num_regions) + " labels of the segmentation");
+  }
   BlobFilterResult res;
-  std::vector<Blob> blobs = extractBlobs(seg);
   const int unsplit_regions = seg.num_regions;
   std::vector<uint8_t> changed(static_cast<size_t>(unsplit_regions) + 1, 0);
   for (const Blob& b : blobs) {

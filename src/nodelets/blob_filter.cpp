@@ -16,6 +16,8 @@
 #include <cstddef>
 #include <exception>
 #include <memory>
+#include <utility>
+#include <vector>
 
 #include "pdt/ros/camera_context.h"
 #include "pdt/ros/lazy_subscription.h"
@@ -98,7 +100,18 @@ class BlobFilterNodelet : public nodelet::Nodelet {
     restoreSegmentation(metric_, cv_bridge::toCvShare(labels)->image,
                         camera_.intrinsics(depth->width, depth->height),
                         static_cast<int>(blobs->downsample), floorFromMsg(*blobs), seg_);
-    const BlobFilterResult result = filterBlobs(seg_, params_);
+    // The segmentation stage measured every region already; its message is used when it
+    // matches the labels (one blob per label, in order), else they are measured again.
+    std::vector<Blob> measured;
+    measured.reserve(blobs->blobs.size());
+    for (const DepthBlob& b : blobs->blobs) measured.push_back(blobFromMsg(b));
+    if (!measuredBlobsFit(seg_, measured)) {
+      NODELET_WARN_THROTTLE(5.0, "%zu blobs on %s do not match the %d labels of %s: measured "
+                            "again", measured.size(), blobs_sub_.getTopic().c_str(),
+                            seg_.num_regions, labels_sub_.getTopic().c_str());
+      measured = extractBlobs(seg_);
+    }
+    const BlobFilterResult result = filterBlobs(seg_, params_, std::move(measured));
 
     auto accepted = boost::make_shared<DepthBlobArray>();
     auto rejected = boost::make_shared<DepthBlobArray>();

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <stdexcept>
 
 #include "pdt/core/blob_filter.h"
 #include "synthetic_depth.h"
@@ -165,6 +166,33 @@ TEST(BlobFilter, SplitBlobsAreMeasuredAsAFullExtractWould) {
     EXPECT_EQ(same->point_count, b.point_count);
     EXPECT_EQ(same->area, b.area);
   }
+}
+
+// Blobs measured upstream (the segmentation stage's message) give the filter's own result;
+// a list that does not match the labels is refused.
+TEST(BlobFilter, MeasuredBlobsGiveTheSameResult) {
+  pdt_test::Scene scene;
+  scene.addPerson(3.0f, 0.22f, 1.78f);
+  scene.addPerson(3.0f, -0.22f, 1.70f);
+  scene.addPerson(4.5f, 1.2f, 1.65f);
+  pdt::SegmentationParams params;
+  pdt::SegmentationResult seg, again;
+  pdt::segmentDepth(pdt_test::renderDepth(scene, kK, kMount), kK, params, kMount, seg);
+  again = seg;
+  again.labels = seg.labels.clone();
+  const std::vector<pdt::Blob> measured = pdt::extractBlobs(seg);
+  const auto own = pdt::filterBlobs(seg, pdt::BlobFilterParams{});
+  const auto given = pdt::filterBlobs(again, pdt::BlobFilterParams{}, measured);
+  ASSERT_EQ(given.accepted.size(), own.accepted.size());
+  ASSERT_EQ(given.rejected.size(), own.rejected.size());
+  EXPECT_EQ(given.split_blobs, own.split_blobs);
+  for (size_t i = 0; i < own.accepted.size(); ++i) {
+    EXPECT_EQ(given.accepted[i].bbox, own.accepted[i].bbox);
+    EXPECT_EQ(given.accepted[i].width, own.accepted[i].width);
+  }
+  std::vector<pdt::Blob> short_list(measured.begin(), measured.end() - 1);
+  EXPECT_THROW(pdt::filterBlobs(again, pdt::BlobFilterParams{}, short_list),
+               std::invalid_argument);
 }
 
 }  // namespace

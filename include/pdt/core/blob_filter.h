@@ -68,5 +68,11 @@ int splitBlob(SegmentationResult& seg, const Blob& blob, const BlobFilterParams&
 // extractBlobs, splitting of blobs wider than split_width (kept whole if they show one head
 // and pass checkBlob), then checkBlob on everything. Relabels `seg`.
 BlobFilterResult filterBlobs(SegmentationResult& seg, const BlobFilterParams& params);
+// The same with seg's blobs already measured by extractBlobs (the segmentation stage's
+// message carries them): `measured` must hold one blob per label 1..seg.num_regions, in
+// label order (measuredBlobsFit), else std::invalid_argument.
+BlobFilterResult filterBlobs(SegmentationResult& seg, const BlobFilterParams& params,
+                             std::vector<Blob> measured);
+bool measuredBlobsFit(const SegmentationResult& seg, const std::vector<Blob>& measured);
 
 }  // namespace pdt
