@@ -17,4 +17,7 @@
   <class name="pdt/Tracker" type="pdt::TrackerNodelet" base_class_type="nodelet::Nodelet">
     <description>Multi-person Kalman tracker: detections (base_link) + odometry in, tracks in base_link and odom, markers, PoseArray and mbot_person_estimated_data out.</description>
   </class>
+  <class name="pdt/LatencyBench" type="pdt::LatencyBenchNodelet" base_class_type="nodelet::Nodelet">
+    <description>Benchmark tool, not a pipeline stage: replays a bag's camera frames and odometry inside the manager as a driver nodelet would (zero copy) and records when /pdt/detections and /pdt/tracks arrive per frame (scripts/bench_live_latency.py --in-manager).</description>
+  </class>
 </library>

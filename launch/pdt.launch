@@ -60,6 +60,8 @@
       <rosparam command="load" file="$(find pdt)/config/camera.yaml"/>
       <rosparam command="load" file="$(find pdt)/config/depth_metric.yaml"/>
       <rosparam command="load" file="$(find pdt)/config/segmentation.yaml"/>
+      <!-- wired to /pdt/depth_metric below: its pixels are used as they are -->
+      <param name="depth_is_metric" value="true"/>
       <param name="mode" value="$(arg segmentation_mode)"/>
       <remap from="depth" to="depth_metric"/>
       <remap from="camera_info" to="$(arg camera_info_topic)"/>
@@ -71,6 +73,7 @@
       <rosparam command="load" file="$(find pdt)/config/camera.yaml"/>
       <rosparam command="load" file="$(find pdt)/config/depth_metric.yaml"/>
       <rosparam command="load" file="$(find pdt)/config/blob_filter.yaml"/>
+      <param name="depth_is_metric" value="true"/>
       <remap from="depth" to="depth_metric"/>
       <remap from="camera_info" to="$(arg camera_info_topic)"/>
     </node>
@@ -81,6 +84,7 @@
       <rosparam command="load" file="$(find pdt)/config/camera.yaml"/>
       <rosparam command="load" file="$(find pdt)/config/depth_metric.yaml"/>
       <rosparam command="load" file="$(find pdt)/config/person_detector.yaml"/>
+      <param name="depth_is_metric" value="true"/>
       <remap from="rgb" to="$(arg rgb_input)"/>
       <remap from="depth" to="depth_metric"/>
       <remap from="camera_info" to="$(arg camera_info_topic)"/>

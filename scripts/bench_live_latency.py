@@ -5,8 +5,14 @@ clock, and prints, per rate, the median / p90 / max ms from publishing the depth
 receiving /pdt/detections and /pdt/tracks (--peer: /pdt/depth_metric alone, the transport
 into the manager plus the first stage), the frames dropped on the way, and the manager's CPU share.
 
+By default the frames come from this process, as from a camera driver in its own process:
+every image is serialised and copied into the manager. --in-manager loads pdt/LatencyBench
+into the manager instead, a stand-in for a driver loaded as a nodelet beside pdt
+(openni2_camera, freenect_camera): the images reach pdt as shared pointers, and arrivals
+are timed inside the manager. Its CPU share leaves out the stand-in's own thread.
+
     python scripts/bench_live_latency.py [--bag out/demo/demo_eval.bag] [--frames 300]
-        [--rates 15 30] [--core 1] [--peer] [--json out/bench/live_latency.json]
+        [--rates 15 30] [--core 1] [--peer | --in-manager] [--json out/bench/live_latency.json]
 
 Needs the built workspace (scripts/setup.sh). Starts its own master on --port.
 """
@@ -25,6 +31,10 @@ from pathlib import Path
 import numpy as np
 
 ROOT = Path(__file__).resolve().parent.parent
+TOPICS = {"depth": "/mbot06/camera/depth_registered/image_raw",
+          "rgb": "/mbot06/camera/rgb/image_raw",
+          "info": "/mbot06/camera/depth_registered/camera_info",
+          "odom": "/mbot06/odom"}
 
 
 def parse_args():
@@ -36,18 +46,24 @@ def parse_args():
     p.add_argument("--port", type=int, default=11422)
     p.add_argument("--peer", action="store_true",
                    help="measure /pdt/depth_metric only (transport + first stage)")
-    p.add_argument("--json", default=str(ROOT / "out/bench/live_latency.json"))
-    return p.parse_args()
+    p.add_argument("--in-manager", action="store_true",
+                   help="replay from pdt/LatencyBench inside the manager (zero copy)")
+    p.add_argument("--json", default=None,
+                   help="default out/bench/live_latency[_peer|_in_manager].json")
+    args = p.parse_args()
+    if args.peer and args.in_manager:
+        p.error("--peer and --in-manager are separate runs")
+    if args.json is None:
+        suffix = "_peer" if args.peer else "_in_manager" if args.in_manager else ""
+        args.json = str(ROOT / f"out/bench/live_latency{suffix}.json")
+    return args
 
 
 def load_frames(bag_path, n):
     """The first n (depth, rgb, camera_info, odom) sets of an ISR-layout bag, by depth stamp."""
     import rosbag
 
-    topics = {"depth": "/mbot06/camera/depth_registered/image_raw",
-              "rgb": "/mbot06/camera/rgb/image_raw",
-              "info": "/mbot06/camera/depth_registered/camera_info",
-              "odom": "/mbot06/odom"}
+    topics = TOPICS
     by_stamp, odom = {}, []
     with rosbag.Bag(bag_path) as bag:
         for topic, msg, _ in bag.read_messages(topics=list(topics.values())):
@@ -87,9 +103,10 @@ def manager_pid(timeout=30.0):
 
 
 @contextlib.contextmanager
-def live_graph(port, node_name, topics, launch_args=()):
+def live_graph(port, node_name, topics, launch_args=(), publishers=True):
     """roslaunch pdt.launch on its own master at `port`, wait until /pdt/tracks is advertised,
-    yield (manager pid, input publishers by depth/rgb/info/odom); SIGINT to the launch after."""
+    yield (manager pid, input publishers by depth/rgb/info/odom, or {} without `publishers`);
+    SIGINT to the launch after."""
     env = dict(os.environ, ROS_MASTER_URI=f"http://127.0.0.1:{port}",
                ROS_IP=os.environ.get("ROS_IP", "127.0.0.1"))
     os.environ.update(env)
@@ -109,6 +126,9 @@ def live_graph(port, node_name, topics, launch_args=()):
             if time.time() > deadline:
                 sys.exit(f"{node_name}: the graph never advertised /pdt/tracks")
             time.sleep(0.2)
+        if not publishers:
+            yield pid, {}
+            return
         yield pid, {"depth": rospy.Publisher(topics["depth"], Image, queue_size=5),
                     "rgb": rospy.Publisher(topics["rgb"], Image, queue_size=5),
                     "info": rospy.Publisher(topics["info"], CameraInfo, queue_size=5),
@@ -160,8 +180,65 @@ def run_rate(rospy, pubs, frames, rate, received, lock, pid):
     return row
 
 
+def run_in_manager(args):
+    """Loads pdt/LatencyBench into the graph's manager, waits for the CSV it writes at the
+    end, and turns it into the same rows as run_rate's."""
+    prefix = f"taskset -c {args.core}" if args.core >= 0 else ""
+    out = Path(args.json).with_suffix(".frames.csv")
+    out.parent.mkdir(parents=True, exist_ok=True)
+    for stale in (out, Path(f"{out}.cpu.csv"), Path(f"{out}.error")):
+        stale.unlink(missing_ok=True)
+    with live_graph(args.port, "bench_live_latency", TOPICS, [f"manager_prefix:={prefix}"],
+                    publishers=False):
+        import rospy
+
+        name = "/pdt_latency_bench"
+        for key, value in {"bag": str(Path(args.bag).resolve()), "frames": args.frames,
+                           "rates": [float(r) for r in args.rates],
+                           "output": str(out.resolve())}.items():
+            rospy.set_param(f"{name}/{key}", value)
+        loader = subprocess.Popen(["rosrun", "nodelet", "nodelet", "load", "pdt/LatencyBench",
+                                   "/pdt_manager", f"__name:={name[1:]}"],
+                                  stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                                  start_new_session=True)
+        try:
+            budget = 60.0 + sum(args.frames / r + 1.0 for r in args.rates)
+            t0 = time.time()
+            while not out.exists():
+                if Path(f"{out}.error").exists():
+                    sys.exit("bench_live_latency: pdt/LatencyBench: "
+                             + Path(f"{out}.error").read_text().strip())
+                if time.time() - t0 > budget:
+                    sys.exit(f"bench_live_latency: no {out} after {budget:.0f} s")
+                time.sleep(1.0)
+                if int(time.time() - t0) % 10 == 0:
+                    print(f"[live latency, in manager] {time.time() - t0:.0f} s of at most "
+                          f"{budget:.0f}", flush=True)
+        finally:
+            os.killpg(loader.pid, signal.SIGINT)
+            loader.wait(timeout=30)
+    frames = np.genfromtxt(out, delimiter=",", names=True)
+    cpu = np.genfromtxt(f"{out}.cpu.csv", delimiter=",", names=True, ndmin=1)
+    rows = []
+    for c in cpu:
+        rate = float(c["rate_hz"])
+        f = frames[frames["rate_hz"] == rate]
+        row = {"rate_hz": rate, "frames": int(f.size),
+               "manager_cpu_share": float((c["process_cpu_s"] - c["source_cpu_s"]) / c["wall_s"])}
+        for name in [n[:-2] for n in frames.dtype.names if n.endswith("_s") and n != "sent_s"]:
+            ms = 1e3 * (f[f"{name}_s"] - f["sent_s"])
+            ms = ms[np.isfinite(ms)]
+            row[name] = stats(list(ms))
+            row[name]["dropped"] = int(f.size - ms.size)
+        rows.append(row)
+    return rows
+
+
 def main():
     args = parse_args()
+    if args.in_manager:
+        print_rows(args, run_in_manager(args), "in the manager (pdt/LatencyBench, zero copy)")
+        return
     frames, topics = load_frames(args.bag, args.frames)
     prefix = f"taskset -c {args.core}" if args.core >= 0 else ""
     with live_graph(args.port, "bench_live_latency", topics,
@@ -193,10 +270,14 @@ def main():
             rospy.Subscriber("/pdt/tracks", TrackedPersonArray, keep("tracks"), queue_size=10)
         time.sleep(2.0)  # subscriptions settle
         rows = [run_rate(rospy, pubs, frames, r, received, lock, pid) for r in args.rates]
+    print_rows(args, rows, "from this process (serialised)")
 
+
+def print_rows(args, rows, source):
     core = f"core {args.core}" if args.core >= 0 else "unpinned"
     print(f"\nLive graph latency, {Path(args.bag).name}, {args.frames} frames per rate, "
-          f"manager on {core}; ms from publishing the depth image to receiving each output")
+          f"manager on {core}, frames published {source}; ms from publishing the depth image "
+          "to receiving each output")
     print("| rate | output | median ms | p90 ms | max ms | dropped | manager CPU |")
     print("|---|---|---|---|---|---|---|")
     for row in rows:
@@ -205,8 +286,8 @@ def main():
             print(f"| {row['rate_hz']:.0f} Hz | /pdt/{name} | {s['median']:.2f} | {s['p90']:.2f} "
                   f"| {s['max']:.2f} | {s['dropped']} | {100 * row['manager_cpu_share']:.0f} % |")
     Path(args.json).parent.mkdir(parents=True, exist_ok=True)
-    Path(args.json).write_text(json.dumps({"bag": args.bag, "core": args.core, "rows": rows},
-                                          indent=1))
+    Path(args.json).write_text(json.dumps({"bag": args.bag, "core": args.core,
+                                           "source": source, "rows": rows}, indent=1))
     print(f"written: {args.json}")
 
 

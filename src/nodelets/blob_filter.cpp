@@ -96,8 +96,9 @@ class BlobFilterNodelet : public nodelet::Nodelet {
       diag_.skipped("wrong encoding");
       return;
     }
-    toMetricDepth(cv_bridge::toCvShare(depth)->image, *encoding, camera_.depthRange(), metric_);
-    restoreSegmentation(metric_, cv_bridge::toCvShare(labels)->image,
+    // depthView throws std::invalid_argument on a malformed image; onFrame logs it.
+    const DepthView raw = depthView(depth);
+    restoreSegmentation(camera_.metricDepth(raw, metric_), cv_bridge::toCvShare(labels)->image,
                         camera_.intrinsics(depth->width, depth->height),
                         static_cast<int>(blobs->downsample), floorFromMsg(*blobs), seg_);
     // The segmentation stage measured every region already; its message is used when it

@@ -169,7 +169,7 @@ class DetectorNodelet : public nodelet::Nodelet {
     // onFrame logs that (throttled) and the frame is skipped.
     const cv_bridge::CvImageConstPtr bgr = toBgr8(rgb);
     const DepthView raw_depth = depthView(depth);
-    toMetricDepth(raw_depth.image->image, raw_depth.encoding, camera_.depthRange(), metric_);
+    const cv::Mat metric = camera_.metricDepth(raw_depth, metric_);
 
     BlobFilterResult blobs;
     for (const DepthBlob& b : accepted->blobs) blobs.accepted.push_back(blobFromMsg(b));
@@ -178,7 +178,7 @@ class DetectorNodelet : public nodelet::Nodelet {
     }
     const CameraIntrinsics k = camera_.intrinsics(depth->width, depth->height);
     const PersonDetectionResult result =
-        detector_->classify(bgr->image, metric_, k, camera_.mounting(depth->header),
+        detector_->classify(bgr->image, metric, k, camera_.mounting(depth->header),
                             floorFromMsg(*accepted),
                             std::move(blobs), ++frame_, depth->header.stamp.toSec());
 

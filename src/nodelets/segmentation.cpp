@@ -71,11 +71,11 @@ class SegmentationNodelet : public nodelet::Nodelet {
     // depthView throws std::invalid_argument naming a wrong encoding or a malformed image;
     // onDepth logs it (throttled) and the frame is skipped.
     const DepthView raw = depthView(msg);
-    toMetricDepth(raw.image->image, raw.encoding, camera_.depthRange(), metric_);
+    const cv::Mat metric = camera_.metricDepth(raw, metric_);
     const CameraIntrinsics k = camera_.intrinsics(msg->width, msg->height);
     PriorKind prior_kind{};
     const std::optional<Eigen::Isometry3f> prior = camera_.mounting(msg->header, &prior_kind);
-    segmentDepth(metric_, k, params_, prior, tracker_, msg->header.stamp.toSec(), seg_,
+    segmentDepth(metric, k, params_, prior, tracker_, msg->header.stamp.toSec(), seg_,
                  prior_kind);
     reportFloor(msg->header);
 
@@ -153,7 +153,7 @@ class SegmentationNodelet : public nodelet::Nodelet {
   std::mutex floor_mutex_;
   FloorTrackStatus floor_;  // of the latest frame, for the diagnostics
   std::string floor_frame_;
-  cv::Mat metric_;          // reused per frame
+  cv::Mat metric_;          // reused per frame when the input needs converting
   SegmentationResult seg_;  // reused per frame
   ros::Subscriber depth_sub_;
   LazySubscription lazy_;  // before the publishers whose callbacks use it

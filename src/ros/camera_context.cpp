@@ -29,6 +29,7 @@ void CameraContext::init(ros::NodeHandle& nh, ros::NodeHandle& pnh, const std::s
               range_.min_depth, range_.max_depth, DepthRange{}.min_depth, DepthRange{}.max_depth);
     range_ = DepthRange{};
   }
+  pnh.param("depth_is_metric", depth_is_metric_, depth_is_metric_);
   info_sub_ = nh.subscribe("camera_info", 1, &CameraContext::onCameraInfo, this);
   if (config_.mounting_source == "tf") {
     tf_buffer_ = std::make_unique<tf2_ros::Buffer>();

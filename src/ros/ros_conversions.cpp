@@ -229,4 +229,14 @@ DepthView depthView(const sensor_msgs::ImageConstPtr& msg) {
   }
 }
 
+cv::Mat metricDepth(const DepthView& view, const DepthRange& range, bool already_metric,
+                    cv::Mat& buffer) {
+  if (already_metric && view.encoding == DepthEncoding::kMeters32 &&
+      view.image->image.type() == CV_32FC1) {
+    return view.image->image;
+  }
+  toMetricDepth(view.image->image, view.encoding, range, buffer);
+  return buffer;
+}
+
 }  // namespace pdt

@@ -6,6 +6,7 @@
 
 #include <boost/make_shared.hpp>
 
+#include <cmath>
 #include <cstring>
 #include <functional>
 #include <stdexcept>
@@ -186,6 +187,37 @@ TEST(DepthView, OtherEncodingsAndMalformedAreClearErrors) {
   auto big_endian = makeImage(enc::TYPE_16UC1, 4, 4, 2);
   big_endian->is_bigendian = 1;
   EXPECT_NE(errorOf([&] { pdt::depthView(big_endian); }).find("byte order"), std::string::npos);
+}
+
+TEST(MetricDepth, DepthMetricOutputIsUsedAsItIsOtherInputIsConverted) {
+  // 0 (a driver's "no reading") at (0, 0), 2.25 m elsewhere.
+  const auto m = makeImage(enc::TYPE_32FC1, 6, 4, 4, [](uint32_t x, uint32_t y, uint8_t* p) {
+    const float v = x == 0 && y == 0 ? 0.0f : 2.25f;
+    std::memcpy(p, &v, 4);
+  });
+  const pdt::DepthView view = pdt::depthView(m);
+  cv::Mat buffer;
+  const cv::Mat shared = pdt::metricDepth(view, pdt::DepthRange{}, true, buffer);
+  EXPECT_EQ(static_cast<const void*>(shared.data), static_cast<const void*>(m->data.data()));
+  EXPECT_TRUE(buffer.empty());
+
+  // Not declared as DepthMetric's output: the range check runs, 0 becomes NaN, in a copy.
+  const cv::Mat converted = pdt::metricDepth(view, pdt::DepthRange{}, false, buffer);
+  EXPECT_EQ(converted.data, buffer.data);
+  EXPECT_NE(static_cast<const void*>(converted.data), static_cast<const void*>(m->data.data()));
+  EXPECT_TRUE(std::isnan(converted.at<float>(0, 0)));
+  EXPECT_FLOAT_EQ(converted.at<float>(3, 5), 2.25f);
+  EXPECT_FLOAT_EQ(m->data[0], 0);  // the message is not touched
+
+  // Millimetres are never metric, whatever the flag says.
+  const auto mm = makeImage(enc::TYPE_16UC1, 6, 4, 2, [](uint32_t, uint32_t, uint8_t* p) {
+    const uint16_t v = 1500;
+    std::memcpy(p, &v, 2);
+  });
+  cv::Mat mm_buffer;
+  const cv::Mat from_mm = pdt::metricDepth(pdt::depthView(mm), pdt::DepthRange{}, true, mm_buffer);
+  ASSERT_EQ(from_mm.type(), CV_32FC1);
+  EXPECT_FLOAT_EQ(from_mm.at<float>(2, 3), 1.5f);
 }
 
 }  // namespace

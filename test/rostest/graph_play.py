@@ -30,14 +30,19 @@ def generate_bag(prefix: str) -> str:
     return glob.glob(os.path.join(tmp, "*.bag"))[0]
 
 
-def play_into_graph(bag: str, rate: float, timeout: float = 60.0) -> None:
-    """Waits until the tracker nodelet advertises /pdt/tracks (the last stage), plays `bag`
-    at `rate`, and gives the graph 3 s to finish the last frames."""
+def wait_for_graph(timeout: float = 60.0) -> None:
+    """Waits until the tracker nodelet advertises /pdt/tracks (the last stage)."""
     deadline = time.time() + timeout
     while "/pdt/tracks" not in dict(rospy.get_published_topics()):
         if time.time() > deadline:
             raise RuntimeError("the tracker nodelet never advertised /pdt/tracks")
         time.sleep(0.2)
+
+
+def play_into_graph(bag: str, rate: float, timeout: float = 60.0) -> None:
+    """Waits for the graph (wait_for_graph), plays `bag` at `rate`, and gives the graph 3 s
+    to finish the last frames."""
+    wait_for_graph(timeout)
     time.sleep(2.0)  # subscriptions settle before the first message
     subprocess.run(["rosbag", "play", "-q", "-r", str(rate), bag], check=True)
     time.sleep(3.0)

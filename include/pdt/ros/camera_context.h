@@ -21,6 +21,7 @@
 #include "pdt/config/pipeline_config.h"
 #include "pdt/core/camera.h"
 #include "pdt/core/floor_tracker.h"
+#include "pdt/ros/ros_conversions.h"
 
 namespace pdt {
 
@@ -42,6 +43,13 @@ class CameraContext {
   const std::string& baseFrame() const { return config_.base_frame; }
   const DepthRange& depthRange() const { return range_; }
 
+  // The frame's depth in metres (metricDepth in ros_conversions.h): without a second pass
+  // when ~depth_is_metric says the depth topic is pdt/DepthMetric's output (pdt.launch sets
+  // it for every stage it wires to /pdt/depth_metric; default false).
+  cv::Mat metricDepth(const DepthView& view, cv::Mat& buffer) const {
+    return pdt::metricDepth(view, range_, depth_is_metric_, buffer);
+  }
+
   // Where the last frame's intrinsics and mounting came from ("camera_info", "fallback: no
   // camera_info on /topic", "tf", "camera.yaml: no tf base_link <- frame", ...), for the
   // stage's /diagnostics status; a fallback makes it WARN.
@@ -53,6 +61,7 @@ class CameraContext {
   std::string log_name_;
   CameraConfig config_;
   DepthRange range_;
+  bool depth_is_metric_ = false;
   std::mutex mutex_;
   sensor_msgs::CameraInfoConstPtr info_;
   bool warned_fallback_ = false;

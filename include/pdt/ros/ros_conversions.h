@@ -74,4 +74,11 @@ struct DepthView {
 };
 DepthView depthView(const sensor_msgs::ImageConstPtr& msg);
 
+// The frame's depth in metres for the core. When `already_metric` says the input is
+// pdt/DepthMetric's output (32FC1, the depth range applied, every invalid pixel NaN) and it
+// is 32FC1, the message's own pixels, valid while `view` lives: a second pass over them
+// would change nothing. Else toMetricDepth into `buffer`, which the result then shares.
+cv::Mat metricDepth(const DepthView& view, const DepthRange& range, bool already_metric,
+                    cv::Mat& buffer);
+
 }  // namespace pdt
