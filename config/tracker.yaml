@@ -177,3 +177,13 @@ report_coast_time: 1.5
 # while the tracker reports it (report_coast_time) (default true); false: only tracks
 # matched in this frame.
 estimate_includes_coasting: true
+# The estimate reports the engaged track only while the filter knows its position to within
+# this, sqrt(var_x + var_y), metres (default .inf = no limit; 0.25 here: half a body's
+# width, beyond which the estimate may point beside the person). A coasting prediction's
+# error grows with its covariance: a walker lost in the dark or through a door walks on
+# while his prediction slows down (coast_velocity_tau). A robot told "not found" searches;
+# one given a stale position drives to it. On the SYNTHETIC training split (integrated,
+# estimate RMSE / coverage): lighting_change 0.267 / 0.62 with no limit, 0.102 / 0.54 at
+# 0.25; out_and_back 0.201 / 0.57 -> 0.045 / 0.52; sitting 0.143 / 0.78 -> 0.106 / 0.73;
+# pooled coverage 0.749 -> 0.700.
+estimate_max_position_sd: 0.25

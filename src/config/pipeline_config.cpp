@@ -183,6 +183,10 @@ TrackerNodeOptions loadTrackerNodeOptions(const ParamReader& r) {
   r.get("odom_stale_time", o.odom_stale_time);
   r.get("reset_backwards_time", o.reset_backwards_time);
   r.get("estimate_includes_coasting", o.estimate_includes_coasting);
+  r.get("estimate_max_position_sd", o.estimate_max_position_sd);
+  if (!(o.estimate_max_position_sd > 0.0)) {
+    throw std::invalid_argument("estimate_max_position_sd must be > 0 (.inf = no limit)");
+  }
   return o;
 }
 

@@ -2,6 +2,7 @@
 
 #include <boost/make_shared.hpp>
 
+#include <cmath>
 #include <vector>
 
 #include "pdt/core/engaged_track.h"
@@ -46,10 +47,15 @@ MBOTpersonGTDataPtr TrackingSession::estimate(const std_msgs::Header& header) co
   const bool coasting_ok = options_.estimate_includes_coasting;
   // A coasting track only while the tracker still reports it (report_coast_time): past it
   // the prediction is a guess, not where the person is.
+  // And only while the filter knows the position to within estimate_max_position_sd: a
+  // coasting prediction's error grows as its covariance does, and a robot told "not found"
+  // searches, where one given a stale position drives to it.
   const bool report = engaged != nullptr &&
                       (engaged->state == TrackState::kConfirmed ||
                        (coasting_ok && engaged->state == TrackState::kCoasting &&
-                        engaged->reported));
+                        engaged->reported)) &&
+                      std::sqrt(engaged->kf.P(0, 0) + engaged->kf.P(1, 1)) <=
+                          options_.estimate_max_position_sd;
   auto out = boost::make_shared<MBOTpersonGTData>();
   out->header = header;
   out->foundMBOT = true;

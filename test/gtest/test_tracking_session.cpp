@@ -5,7 +5,9 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Core>
+#include <cmath>
 #include <cstdint>
+#include <limits>
 #include <functional>
 #include <vector>
 
@@ -75,6 +77,8 @@ struct Sessions {
   }
 };
 
+double positionSd(const Track& t) { return std::sqrt(t.kf.P(0, 0) + t.kf.P(1, 1)); }
+
 Eigen::Vector2d estimated(const TrackingSession& s, bool* found) {
   const auto e = s.estimate(std_msgs::Header());
   *found = e->foundperson;
@@ -140,7 +144,8 @@ TEST(TrackingSession, EstimateKeepsTheEngagedPersonThroughACrossingThenTheNeares
       estimated(s.without_coasting, &found);
       EXPECT_FALSE(found) << "a coasts: not reported, and b is not reported instead";
       estimated(s.with_coasting, &found);
-      EXPECT_EQ(found, ta->reported) << "frame " << i << " after a left";
+      EXPECT_EQ(found, ta->reported && positionSd(*ta) <= s.shipped.node.estimate_max_position_sd)
+          << "frame " << i << " after a left";
       predicted += found ? 1 : 0;
       unreported += found ? 0 : 1;
     }
@@ -154,6 +159,42 @@ TEST(TrackingSession, EstimateKeepsTheEngagedPersonThroughACrossingThenTheNeares
   bool found = false;
   EXPECT_LT((estimated(s.with_coasting, &found) - b1).norm(), 0.3);
   EXPECT_TRUE(found);
+}
+
+// A walker lost at 1 m/s: his coasting prediction is the estimate while the filter knows it
+// to within estimate_max_position_sd (shipped 0.25 m), then "not found", although the
+// tracker still reports the track (report_coast_time) and the estimate did with no limit.
+TEST(TrackingSession, EstimateEndsWhenTheCoastingPositionIsTooUncertain) {
+  const pdt::PipelineConfig shipped = pdt_test::shippedConfig();
+  ASSERT_TRUE(std::isfinite(shipped.node.estimate_max_position_sd));
+  pdt::TrackerNodeOptions unlimited = shipped.node;
+  unlimited.estimate_max_position_sd = std::numeric_limits<double>::infinity();
+  TrackingSession limited(shipped.tracker, shipped.node), open(shipped.tracker, unlimited);
+  pdt::OdometryInput odom;
+  odom.valid = true;
+  double t = 0.0;
+  auto step = [&](const std::vector<Eigen::Vector2d>& people) {
+    t += kDt;
+    ASSERT_EQ(limited.process(frameAt(t, people), odom), pdt::FrameOutcome::kStepped);
+    ASSERT_EQ(open.process(frameAt(t, people), odom), pdt::FrameOutcome::kStepped);
+  };
+  for (int i = 0; i < 60; ++i) step({Eigen::Vector2d(3.0, -1.0 + i * kDt)});
+  ASSERT_NE(limited.engagedId(), 0u);
+  int found_coasting = 0, refused_while_reported = 0;
+  for (int i = 0; i < 60; ++i) {
+    step({});
+    const Track* tr = pdt::findTrack(limited.tracker().tracks(), limited.engagedId());
+    if (tr == nullptr) break;
+    bool found = false, found_open = false;
+    estimated(limited, &found);
+    estimated(open, &found_open);
+    EXPECT_EQ(found, found_open && positionSd(*tr) <= shipped.node.estimate_max_position_sd)
+        << "frame " << i << " of coasting";
+    found_coasting += found ? 1 : 0;
+    refused_while_reported += tr->reported && !found ? 1 : 0;
+  }
+  EXPECT_GT(found_coasting, 0) << "a short gap is bridged";
+  EXPECT_GT(refused_while_reported, 0) << "a long one is not reported as a position";
 }
 
 // The rule alone, on hand-made tracks.

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <string>
 
 #include "pdt/config/param_reader.h"
@@ -36,6 +37,9 @@ struct TrackerNodeOptions {
   double odom_extrapolate_time = 1.5; // s, at the newest odometry message's twist
   double reset_backwards_time = 1.0;  // s
   bool estimate_includes_coasting = true;
+  // m; the estimate reports the engaged track only while sqrt(var_x + var_y) of its
+  // position is at most this (default inf: no limit).
+  double estimate_max_position_sd = std::numeric_limits<double>::infinity();
 };
 
 // Each throws std::invalid_argument on an unknown mode string or a mistyped key.
