@@ -158,6 +158,7 @@ install(DIRECTORY config launch models DESTINATION ${CATKIN_PACKAGE_SHARE_DESTIN
 # sys.path), so they run from the install space as from the source tree.
 catkin_install_python(PROGRAMS
   scripts/bench_generate.py
+  scripts/bench_idle_gap.py
   scripts/bench_live_latency.py
   scripts/bench_memory.py
   scripts/bench_peers.py
