@@ -13,6 +13,7 @@ import threading
 import unittest
 
 import numpy as np
+import rosbag
 import rospy
 import rostest
 from diagnostic_msgs.msg import DiagnosticArray
@@ -29,15 +30,9 @@ from scipy.optimize import linear_sum_assignment
 MATCH_M = 0.5          # a detection is on a person within 0.5 m on the ground (per instance)
 MIN_VISIBLE = 0.5      # GT persons counted as "must detect": at least half the body visible
 MAX_RANGE_M = 5.0      # ... and within 5 m of the robot
-# Same floor state: the graph's floor (on /pdt/blobs) and the runner's (frames.csv) within
-# the CSV's precision. The floor filter never forgets exactly: after one frame that only one
-# of them saw (a frame the graph dropped at start-up or under load, tf or camera_info that
-# came late), the two states differ by micrometres for seconds (measured on this sequence:
-# 3.5-4 s after dropping frame 0 or 1), and a blob at the edge of the filter's bounds can
-# flip on that. Detections are compared where the floors agree; elsewhere the floors must
-# still be close.
+# The graph's floor (on /pdt/blobs) and the runner's (frames.csv) agree within the CSV's
+# precision once both have seen the same frames.
 SAME_FLOOR_M, SAME_FLOOR_DEG = 5e-6, 5e-5
-CLOSE_FLOOR_M, CLOSE_FLOOR_DEG = 0.01, 0.5
 
 
 def floor_gap(blobs, frame):
@@ -51,6 +46,29 @@ def floor_gap(blobs, frame):
     return (abs(d - float(frame["camera_height"])),
             abs(pitch - float(frame["camera_pitch_deg"])),
             abs(roll - float(frame["camera_roll_deg"])))
+
+
+def without_frames(bag: str, stamps: set, out: str) -> str:
+    """A copy of `bag` without the images and camera_infos stamped `stamps` (ns): the frames
+    the graph never segmented. The floor filter never forgets exactly: after one frame that
+    only the runner saw (dropped at start-up while the subscriptions connect, or under load),
+    the two floor states differ by micrometres for seconds (measured on this sequence: a
+    blob at the HOG threshold flips at frame 7 when any of frames 0-2 is missing), so the
+    runner must see the frames the graph saw."""
+    with rosbag.Bag(bag) as src, rosbag.Bag(out, "w") as dst:
+        for topic, msg, t in src.read_messages():
+            header = getattr(msg, "header", None)
+            if (msg._type in ("sensor_msgs/Image", "sensor_msgs/CameraInfo")
+                    and header.stamp.to_nsec() in stamps):
+                continue
+            dst.write(topic, msg, t)
+    return out
+
+
+def image_stamps(bag: str) -> set:
+    with rosbag.Bag(bag) as src:
+        return {m.header.stamp.to_nsec() for _, m, _ in src.read_messages()
+                if m._type == "sensor_msgs/Image"}
 
 
 def counted(person):
@@ -159,8 +177,13 @@ class PipelineTest(unittest.TestCase):
             runner = subprocess.run(["catkin_find", "--first-only", "pdt", "pdt_offline"],
                                     capture_output=True, text=True).stdout.strip()
         self.assertTrue(runner and os.path.exists(runner), "pdt_offline not built")
+        # The frames the graph's segmentation never got (the first stateful stage).
+        unseen = image_stamps(self.bag) - set(self.floors)
+        self.assertLessEqual(len(unseen), 0.05 * len(self.gt), f"graph never segmented {unseen}")
+        bag = self.bag if not unseen else without_frames(
+            self.bag, unseen, os.path.join(self.tmp, "as_the_graph_saw_it.bag"))
         out = os.path.join(self.tmp, "run")
-        subprocess.run([runner, self.bag, "--out", out, "--quiet"], check=True)
+        subprocess.run([runner, bag, "--out", out, "--quiet"], check=True)
         offline = {}
         with open(os.path.join(out, "detections.csv")) as f:
             for row in csv.DictReader(f):
@@ -168,32 +191,28 @@ class PipelineTest(unittest.TestCase):
                     (float(row["x"]), float(row["y"])))
         with open(os.path.join(out, "frames.csv")) as f:
             frames = {int(row["stamp_ns"]): row for row in csv.DictReader(f)}
+        self.assertEqual(set(frames), set(self.floors), "the runner and the graph segmented "
+                                                        "different frames")
         dropped = [t for t in frames if t not in self.dets]
         self.assertLessEqual(len(dropped), 0.05 * len(frames), f"graph dropped {dropped}")
-        compared, diverged = 0, []
         for stamp, dets in self.dets.items():
-            self.assertIn(stamp, frames, f"the graph detected on frame {stamp}, the runner "
-                                         "did not process it")
-            if stamp not in self.floors:
-                continue  # this test node missed the blobs message: nothing to compare with
+            self.assertIn(stamp, frames, f"the graph detected on frame {stamp}, which it "
+                                         "never segmented")
             gap = floor_gap(self.floors[stamp], frames[stamp])
             self.assertIsNotNone(gap, f"frame {stamp}: no floor from the graph or the runner")
-            if gap[0] > SAME_FLOOR_M or max(gap[1:]) > SAME_FLOOR_DEG:
-                diverged.append((stamp, gap))
-                continue
+            self.assertLessEqual(gap[0], SAME_FLOOR_M, f"frame {stamp}: floor gap {gap}")
+            self.assertLessEqual(max(gap[1:]), SAME_FLOOR_DEG, f"frame {stamp}: floor gap {gap}")
             graph = sorted((round(d.position.x, 3), round(d.position.y, 3))
                            for d in dets.detections)
             mine = sorted((round(x, 3), round(y, 3)) for x, y in offline.get(stamp, []))
-            self.assertEqual(len(graph), len(mine), f"frame {stamp}: {graph} vs {mine}")
+            self.assertEqual(len(graph), len(mine), f"frame {stamp}: {graph} vs {mine} "
+                                                    f"(graph never segmented {sorted(unseen)})")
             np.testing.assert_allclose(np.array(graph).reshape(-1, 2),
                                        np.array(mine).reshape(-1, 2), atol=2e-3)
-            compared += 1
-        rospy.loginfo("pipeline rostest: runner vs graph: %d frames compared, %d with another "
-                      "floor state, %d dropped", compared, len(diverged), len(dropped))
-        for stamp, gap in diverged:
-            self.assertLessEqual(gap[0], CLOSE_FLOOR_M, f"frame {stamp}: floor gap {gap}")
-            self.assertLessEqual(max(gap[1:]), CLOSE_FLOOR_DEG, f"frame {stamp}: floor gap {gap}")
-        self.assertGreaterEqual(compared, 0.4 * len(frames))
+        rospy.loginfo("pipeline rostest: runner vs graph: %d frames compared, %d never "
+                      "segmented by the graph, %d not detected on", len(self.dets), len(unseen),
+                      len(dropped))
+        self.assertGreaterEqual(len(self.dets), 0.95 * len(frames))
 
     def test_5_every_stage_reports_on_diagnostics(self):
         frames = len(self.gt)
