@@ -175,6 +175,13 @@ haar_silhouette: true
 haar_silhouette_band: 0.3
 haar_min_head_fraction: 0.2
 haar_min_background_fraction: 0.5
+# The upper-body layers (Haar, head-and-shoulders) also need a head of a head's size: its
+# breadth in depth (src/core/head_shoulders.cpp, headBreadth: the widest rows of the head,
+# within haar_silhouette_band of the body's depth) at most head_shoulders/max_head_width
+# (0.28 m: adult head breadth 0.14-0.17 m, 0.2 m with hair, plus the depth edge). A humanoid
+# robot's or a mannequin's head-and-shoulders outline fools the cascade and the profile; its
+# head is broader than any person's (default false).
+upper_body_head_breadth: true
 # Two detections closer than this on the floor are one person, metres (default 0.35).
 nms_ground_distance: 0.35
 # Measurement noise of the reported ground point (as in tracker.yaml): sigma along the ray

@@ -188,4 +188,40 @@ std::vector<HeadShouldersPeak> headShouldersPeaks(const cv::Mat& depth,
   return out;
 }
 
+float headBreadth(const cv::Mat& depth, const CameraIntrinsics& k, const cv::Rect& box, float z,
+                  float band, float head_band) {
+  const cv::Rect r = box & cv::Rect(0, 0, depth.cols, depth.rows);
+  if (r.area() == 0 || !(z > 0.0f)) return 0.0f;
+  const auto body = [&](const float* row, int u) {
+    return row[u] > 0.0f && std::abs(row[u] - z) <= band;
+  };
+  // The head's columns: the box's middle fifth.
+  const int c0 = std::max(r.x, box.x + box.width * 2 / 5);
+  const int c1 = std::min(r.x + r.width, box.x + box.width * 3 / 5);
+  const int centre = box.x + box.width / 2;
+  std::vector<float> widths;
+  int top = -1;
+  const int band_rows = static_cast<int>(head_band * k.fy / z);
+  for (int v = r.y; v < r.y + r.height; ++v) {
+    if (top >= 0 && v > top + band_rows) break;
+    const float* row = depth.ptr<float>(v);
+    int seed = -1;  // the body pixel of the head band nearest the box's centre column
+    for (int u = c0; u < c1; ++u) {
+      if (body(row, u) && (seed < 0 || std::abs(u - centre) < std::abs(seed - centre))) seed = u;
+    }
+    if (seed < 0) continue;
+    if (top < 0) top = v;
+    int lo = seed, hi = seed;
+    while (lo > r.x && body(row, lo - 1)) --lo;
+    while (hi < r.x + r.width - 1 && body(row, hi + 1)) ++hi;
+    widths.push_back(static_cast<float>(hi - lo + 1) * z / k.fx);
+  }
+  if (widths.empty()) return 0.0f;
+  // Breadth is the head's widest extent; the 90th percentile of the rows, so that one row
+  // bridged to something beside the head does not make it.
+  const size_t q = (widths.size() - 1) * 9 / 10;
+  std::nth_element(widths.begin(), widths.begin() + static_cast<long>(q), widths.end());
+  return widths[q];
+}
+
 }  // namespace pdt

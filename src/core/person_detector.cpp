@@ -96,6 +96,14 @@ bool upperBodySilhouette(const cv::Mat& depth, const cv::Rect& box, float z,
          0.5f * (left.behind + right.behind) >= p.haar_min_background_fraction;
 }
 
+bool PersonDetector::headTooBroad(const cv::Mat& depth, const CameraIntrinsics& k,
+                                  const cv::Rect& upper_body, float z) const {
+  if (!params_.upper_body_head_breadth) return false;
+  const float breadth = headBreadth(depth, k, upper_body, z, params_.haar_silhouette_band,
+                                    params_.head_shoulders.head_band);
+  return breadth > params_.head_shoulders.max_head_width;
+}
+
 bool PersonDetector::sideCutBody(const cv::Mat& depth, const RejectedBlob& r) const {
   if (r.reason != BlobRejection::kTooNarrow) return false;
   // The image's side cuts the body: its measured width is a lower bound, so only the width
@@ -224,6 +232,7 @@ void PersonDetector::haarLayer(const cv::Mat& bgr, const cv::Mat& depth,
     const float width_m = d.rect.width * *z / k.fx;
     if (width_m < params_.haar_min_width_m || width_m > params_.haar_max_width_m) continue;
     if (params_.haar_silhouette && !upperBodySilhouette(depth, d.rect, *z, params_)) continue;
+    if (headTooBroad(depth, k, d.rect, *z)) continue;
     const Eigen::Vector3f p =
         k.backProject(d.rect.x + 0.5f * d.rect.width, d.rect.y + 0.5f * d.rect.height, *z);
     found.push_back(makeDetection(DetectorLayer::kHaar, d.neighbours, p, d.rect, -1));
@@ -239,7 +248,7 @@ void PersonDetector::headShouldersLayer(const cv::Mat& depth, const CameraIntrin
   if (!p.enabled) return;
   const auto look = [&](const Blob& b, int index) {
     const HeadShouldersResult hs = headShoulders(depth, k, out.floor, b, p);
-    if (hs.person) {
+    if (hs.person && !headTooBroad(depth, k, hs.head_box, b.centroid.z())) {
       found.push_back(
           makeDetection(DetectorLayer::kHeadShoulders, hs.ratio, b.centroid, b.bbox, index));
       // Head and shoulders of a close person: the legs (and the height) are out of view.
@@ -255,7 +264,7 @@ void PersonDetector::headShouldersLayer(const cv::Mat& depth, const CameraIntrin
   const auto lookUncut = [&](const Blob& b, int index, double hog_score) {
     if (!(hog_score > p.min_hog_margin_uncut)) return;  // NaN: off
     const HeadShouldersResult hs = headShoulders(depth, k, out.floor, b, uncut);
-    if (!hs.person) return;
+    if (!hs.person || headTooBroad(depth, k, hs.head_box, b.centroid.z())) return;
     found.push_back(makeDetection(DetectorLayer::kHeadShoulders, hs.ratio, b.centroid, b.bbox,
                                   index));
     setBlobSize(found.back(), b);
@@ -274,6 +283,7 @@ void PersonDetector::headShouldersLayer(const cv::Mat& depth, const CameraIntrin
   // A person merged with what they sit on or lean against: a head at a peak of the blob.
   const auto lookPeaks = [&](const Blob& b, int index) {
     for (const HeadShouldersPeak& hp : headShouldersPeaks(depth, k, out.floor, b, p)) {
+      if (headTooBroad(depth, k, hp.profile.head_box, hp.centroid.z())) continue;
       found.push_back(makeDetection(DetectorLayer::kHeadShoulders, hp.profile.ratio,
                                     hp.centroid, hp.box, index));
       found.back().extent = BodyExtent::kUpperBody;

@@ -12,6 +12,7 @@
 #include <chrono>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include "pcd_frame.h"
@@ -315,4 +316,48 @@ TEST(UpperBodySilhouette, HeadAndShouldersPassASolidBoxDoesNot) {
   // Nothing at the box's depth at all (a picture on a far wall): no head.
   EXPECT_FALSE(pdt::upperBodySilhouette(cv::Mat(480, 640, CV_32F, cv::Scalar(5.0f)), box, 2.5f,
                                         p));
+}
+
+namespace {
+
+// An upper body at 2.3 m seen by a 525 px camera: a head of `head_m` breadth, 0.22 m tall,
+// on 0.45 m shoulders, the room at 6 m. Returns the depth and the cascade's box around it.
+std::pair<cv::Mat, cv::Rect> upperBodyScene(float head_m) {
+  const float z = 2.3f, f = 525.0f;
+  const auto px = [&](float m) { return static_cast<int>(std::lround(m * f / z)); };
+  cv::Mat d(480, 640, CV_32F, cv::Scalar(6.0f));
+  const int cx = 320, top = 150;
+  d(cv::Rect(cx - px(head_m) / 2, top, px(head_m), px(0.22f))) = z;
+  d(cv::Rect(cx - px(0.45f) / 2, top + px(0.25f), px(0.45f), px(0.40f))) = z;
+  const int w = px(0.80f);
+  return {d, cv::Rect(cx - w / 2, top - px(0.08f), w, px(0.70f))};
+}
+
+}  // namespace
+
+TEST(HeadBreadth, AHeadIsMeasuredAtItsWidestARobotsHeadIsTooWide) {
+  const pdt::PersonDetectorParams p = shippedParams();
+  pdt::CameraIntrinsics k;
+  k.fx = k.fy = 525.0f;
+  k.cx = 319.5f;
+  k.cy = 239.5f;
+  const float band = p.haar_silhouette_band, head_band = p.head_shoulders.head_band;
+  // Adult head breadth 0.14-0.17 m, 0.2 m with hair; a humanoid robot's head 0.35 m.
+  for (const float head : {0.16f, 0.20f, 0.35f}) {
+    const auto [depth, box] = upperBodyScene(head);
+    EXPECT_NEAR(pdt::headBreadth(depth, k, box, 2.3f, band, head_band), head, 0.01f) << head;
+  }
+  // A dome: the head's top rows are narrow, its widest row is what counts.
+  auto [dome, box] = upperBodyScene(0.35f);
+  dome(cv::Rect(box.x, box.y, box.width, 8 + static_cast<int>(0.08f * 525.0f / 2.3f))) = 6.0f;
+  dome(cv::Rect(320 - 10, 150, 20, 8)) = 2.3f;
+  EXPECT_NEAR(pdt::headBreadth(dome, k, box, 2.3f, band, head_band), 0.35f, 0.01f);
+  // Nothing at the box's depth in the head's columns.
+  EXPECT_EQ(pdt::headBreadth(cv::Mat(480, 640, CV_32F, cv::Scalar(6.0f)), k, box, 2.3f, band,
+                             head_band),
+            0.0f);
+  // The shipped configuration applies it with head_shoulders' anthropometric limit.
+  EXPECT_TRUE(p.upper_body_head_breadth);
+  EXPECT_LT(0.20f, p.head_shoulders.max_head_width);
+  EXPECT_GT(0.35f, p.head_shoulders.max_head_width);
 }

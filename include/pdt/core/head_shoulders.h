@@ -91,4 +91,12 @@ std::vector<HeadShouldersPeak> headShouldersPeaks(const cv::Mat& depth,
                                                   const FloorEstimate& floor, const Blob& blob,
                                                   const HeadShouldersParams& params);
 
+// The breadth (m) of the head at the top of an upper body in `box` (pixels) at depth `z`:
+// down from the first row with a body pixel (within `band` of `z`) in the box's middle fifth
+// of columns, over `head_band` metres, the run of body pixels through the head in each row;
+// the 90th percentile of the rows' widths (breadth is a head's widest extent, as
+// anthropometry measures it). 0 when the middle columns hold no body pixel.
+float headBreadth(const cv::Mat& depth, const CameraIntrinsics& k, const cv::Rect& box, float z,
+                  float band, float head_band);
+
 }  // namespace pdt

@@ -80,6 +80,12 @@ struct PersonDetectorParams {
   float haar_silhouette_band = 0.3f;         // m (default 0.3, as appearance_depth_band)
   float haar_min_head_fraction = 0.2f;       // (default 0.2)
   float haar_min_background_fraction = 0.5f; // (default 0.5)
+  // The upper-body layers (Haar, head-and-shoulders) also need a head of a head's size:
+  // its breadth in depth (headBreadth, within haar_silhouette_band of the body's depth) at
+  // most head_shoulders.max_head_width. A humanoid robot or a mannequin has a
+  // head-and-shoulders outline that the cascade and the profile accept, with a head wider
+  // than any person's (default false).
+  bool upper_body_head_breadth = false;
   // Non-maximum suppression: two detections closer than this on the floor are one person.
   float nms_ground_distance = 0.35f;  // m (default 0.35)
   MeasurementNoise noise;             // R of the reported ground point (sensor_model.h)
@@ -177,6 +183,10 @@ class PersonDetector {
   // A blob rejected only for being too narrow, in contact with the image's left or right
   // edge: a person partly out of view (emit_depth_only sends it as unverified).
   bool sideCutBody(const cv::Mat& depth, const RejectedBlob& r) const;
+  // upper_body_head_breadth on: the head atop `upper_body` (pixels) at depth `z` is broader
+  // than a person's.
+  bool headTooBroad(const cv::Mat& depth, const CameraIntrinsics& k, const cv::Rect& upper_body,
+                    float z) const;
   // Regions the fallback looks at: accepted blobs HOG turned down, then rejected blobs that
   // may hide a person, nearest first, within haar_max_depth, at most haar_max_regions.
   std::vector<cv::Rect> haarRegions(const PersonDetectionResult& res) const;
