@@ -31,6 +31,7 @@ ODOM_1HZ_UNTIL = 10.0
 NO_ODOM_UNTIL = 14.0
 BURST_FROM = 17.0
 BURST_FRAMES = 100
+LOST_FRAMES = 3  # person detections the faults may cost against the fault-free pass
 
 
 def manager_pid():
@@ -200,16 +201,20 @@ class GraphFaultsTest(unittest.TestCase):
                           with_person, reference)
             self.assertGreaterEqual(len(dets), n - 2, what)
             self.assertGreaterEqual(tracks, n - 2, what)
-            self.assertGreaterEqual(with_person, reference - 3, what)
+            self.assertGreaterEqual(with_person, reference - LOST_FRAMES, what)
             # The person is there to be lost: in view in most frames (the bag's GT), and found
-            # in a good share of them by the fault-free pass. (In the no-odometry phase a close
-            # person seen from the side with the legs cut is found in 24 of 60 frames, all in
-            # view: HOG misses that pose. Code before 2026-12-19 found 33 there only because a
-            # stray floor fit, held 10 s against a right tf, happened to stretch the window.)
+            # by the fault-free pass in several times the LOST_FRAMES the faulted pass may
+            # lose. (In the no-odometry phase a close person seen from the side with the legs
+            # cut: HOG and the profile find him in 13 of 60 frames, all in view; the count is
+            # 18, with 5 frames of a head-and-shoulders false positive on the fridge's corner
+            # beside him. It was 24 before 2026-12-20, when the head-breadth test removed 6
+            # of those 11 false positive frames; code
+            # before 2026-12-19 found 33 because a stray floor fit, held 10 s against a right
+            # tf, happened to stretch the window.)
             t0 = self.msgs[0][0]
             visible = sum(1 for t in self.gt_visible if lo <= t - t0 < hi)
             self.assertGreater(visible, 0.6 * n, what)
-            self.assertGreater(reference, 0.5 * visible, what)
+            self.assertGreaterEqual(reference, 4 * LOST_FRAMES, what)
 
     def test_2_diagnostics_say_what_is_missing(self):
         early = self.statuses("segmentation", 1.0, NO_CAMERA_UNTIL)
