@@ -208,9 +208,8 @@ class GraphFaultsTest(unittest.TestCase):
             # cut: HOG and the profile find him in 13 of 60 frames, all in view; the count is
             # 18, with 5 frames of a head-and-shoulders false positive on the fridge's corner
             # beside him. It was 24 before 2026-12-20, when the head-breadth test removed 6
-            # of those 11 false positive frames; code
-            # before 2026-12-19 found 33 because a stray floor fit, held 10 s against a right
-            # tf, happened to stretch the window.)
+            # of those 11 false positive frames; code before 2026-12-19 found 33 because a
+            # stray floor fit, held 10 s against a right tf, happened to stretch the window.)
             t0 = self.msgs[0][0]
             visible = sum(1 for t in self.gt_visible if lo <= t - t0 < hi)
             self.assertGreater(visible, 0.6 * n, what)
