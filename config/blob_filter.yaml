@@ -29,6 +29,16 @@ min_aspect: 0.6
 split_bin: 0.04
 split_min_separation: 0.3
 split_min_prominence: 0.12
+# Shelf cut: beyond the outermost head, a part of a wide blob whose top is lower than
+# min_top_height all the way to the blob's edge, and at least split_shelf_width wide, is cut
+# off as furniture the person touches (a couch back they walk behind, a sideboard, a desk);
+# alone it is rejected as "top too low". Nothing within split_shelf_reach of the head is cut.
+# Width: metres (default 0 = off; 0.8 here: longer than the thighs and feet of a person
+# seated side-on, buttock-knee length ~0.6 m for a tall adult, the one low part of a body
+# that reaches that far). Reach: metres (default 0.35: half the shoulders'
+# breadth, 0.50 m bideltoid for a broad adult, plus the upper arm's thickness, 0.10 m).
+split_shelf_width: 0.8
+split_shelf_reach: 0.35
 # Graph only: subscribe the inputs even while nobody listens to this stage's outputs
 # (default false: a stage nobody listens to costs nothing; the tracker always listens, so in
 # the shipped graph every stage runs for every frame).

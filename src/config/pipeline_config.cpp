@@ -113,6 +113,8 @@ BlobFilterParams loadBlobFilterParams(const ParamReader& r) {
   r.get("split_bin", p.split_bin);
   r.get("split_min_separation", p.split_min_separation);
   r.get("split_min_prominence", p.split_min_prominence);
+  r.get("split_shelf_width", p.split_shelf_width);
+  r.get("split_shelf_reach", p.split_shelf_reach);
   return p;
 }
 

@@ -39,6 +39,39 @@ BlobRejection checkBlob(const Blob& b, const BlobFilterParams& p) {
   return BlobRejection::kNone;
 }
 
+namespace {
+
+// A low shelf beside the people: a couch back, a desk or a chair seat a person stands
+// against, joined to them in depth. Beyond the outermost head, the part of the profile that
+// is lower than any head (min_top_height) up to the blob's edge is cut off when it is wider
+// than split_shelf_width: the filter would reject it alone as "top too low", and wider than
+// the legs of a person seated side-on, the one low part of a body that reaches that far.
+// Nothing within split_shelf_reach of the head is cut: the shoulders and the arms hang lower
+// than a head and stay with it.
+void addShelfCuts(const std::vector<float>& prof, int first_peak, int last_peak,
+                  const BlobFilterParams& p, std::vector<int>& cuts) {
+  const int nb = static_cast<int>(prof.size());
+  const int min_bins = static_cast<int>(std::ceil(p.split_shelf_width / p.split_bin));
+  const int reach = static_cast<int>(std::ceil(p.split_shelf_reach / p.split_bin));
+  const auto low = [&](int b) { return !(prof[b] >= p.min_top_height); };
+  if (!low(first_peak)) {
+    int b = 0;
+    while (b < first_peak && low(b)) ++b;
+    b = std::min(b, first_peak - reach);  // bins 0..b-1 are the shelf
+    if (b >= min_bins) cuts.push_back(b - 1);
+  }
+  if (!low(last_peak)) {
+    int b = nb - 1;
+    while (b > last_peak && low(b)) --b;
+    b = std::max(b, last_peak + reach);  // bins b+1..nb-1 are the shelf
+    if (nb - 1 - b >= min_bins) cuts.push_back(b);
+  }
+  std::sort(cuts.begin(), cuts.end());
+  cuts.erase(std::unique(cuts.begin(), cuts.end()), cuts.end());
+}
+
+}  // namespace
+
 int splitBlob(SegmentationResult& seg, const Blob& blob, const BlobFilterParams& p) {
   const BlobAxes ax = blobAxes(seg.floor);
   const int s = seg.downsample;
@@ -103,7 +136,11 @@ int splitBlob(SegmentationResult& seg, const Blob& blob, const BlobFilterParams&
       cuts.push_back(static_cast<int>(lo - prof.begin()));
     }
   }
-  if (peaks.size() < 2) return 1;
+  if (peaks.size() < 2) cuts.clear();
+  if (ax.has_floor && p.split_shelf_width > 0.0f && !peaks.empty()) {
+    addShelfCuts(prof, peaks.front(), peaks.back(), p, cuts);
+  }
+  if (cuts.empty()) return 1;
   const int first_new = seg.num_regions + 1;
   for (int r = inside.y; r < inside.br().y; ++r) {
     int* l = seg.labels.ptr<int>(r);

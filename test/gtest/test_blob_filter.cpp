@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "pdt/core/blob_filter.h"
+#include "shipped_config.h"
 #include "synthetic_depth.h"
 
 namespace {
@@ -14,12 +15,13 @@ namespace {
 const pdt::CameraIntrinsics kK;
 const Eigen::Isometry3f kMount = pdt::mountingTransform(1.0f, 0.0f);
 
-pdt::BlobFilterResult filterScene(const pdt_test::Scene& scene, bool walls = true) {
+pdt::BlobFilterResult filterScene(const pdt_test::Scene& scene, bool walls = true,
+                                  const pdt::BlobFilterParams& filter = {}) {
   pdt::SegmentationParams params;
   params.robust.walls.enabled = walls;
   pdt::SegmentationResult seg;
   pdt::segmentDepth(pdt_test::renderDepth(scene, kK, kMount), kK, params, kMount, seg);
-  return pdt::filterBlobs(seg, pdt::BlobFilterParams{});
+  return pdt::filterBlobs(seg, filter);
 }
 
 // The reason the largest blob got, kNone if it was accepted (largest by visible area).
@@ -136,6 +138,55 @@ TEST(BlobFilter, OnePersonIsNotSplit) {
   const auto res = filterScene(scene);
   EXPECT_EQ(res.split_blobs, 0);
   EXPECT_EQ(res.accepted.size(), 1u);
+}
+
+// The shipped filter (config/blob_filter.yaml, shelf cut on) on a scene, walls on or off.
+pdt::BlobFilterResult filterShipped(const pdt_test::Scene& scene, bool walls) {
+  return filterScene(scene, walls, pdt_test::shippedConfig().detector.filter);
+}
+
+// A person standing against a sideboard, its front in line with them, joins it in depth: one
+// blob 1.8 m wide (too small a plane for a wall). The shelf cut gives the person back as a
+// blob of a person's width; the sideboard alone is rejected. Walls are off: the sideboard's
+// front and the person's share one vertical plane, wide enough for the wall finder to take
+// both, and this test is about the filter's cut.
+TEST(BlobFilter, ShelfCutSeparatesAPersonFromTheSideboardTheyStandAgainst) {
+  pdt_test::Scene scene;
+  scene.addPerson(3.0f, 0.0f, 1.75f);
+  scene.boxes.push_back({{2.95f, 0.2f, 0.0f}, {3.5f, 1.6f, 0.85f}});  // sideboard, touching
+  pdt::BlobFilterParams off = pdt_test::shippedConfig().detector.filter;
+  ASSERT_GT(off.split_shelf_width, 0.0f) << "the shipped config has the shelf cut off";
+  off.split_shelf_width = 0.0f;
+  const auto whole = filterScene(scene, false, off);
+  ASSERT_EQ(whole.accepted.size(), 1u);
+  EXPECT_GT(whole.accepted[0].width, 1.5f);  // the test's premise: person and sideboard are one
+  EXPECT_EQ(whole.split_blobs, 0);
+
+  const auto cut = filterShipped(scene, false);
+  EXPECT_EQ(cut.split_blobs, 1);
+  ASSERT_EQ(cut.accepted.size(), 1u);
+  const float reach = pdt_test::shippedConfig().detector.filter.split_shelf_reach;
+  EXPECT_LT(cut.accepted[0].width, 2.0f * reach + 0.05f);
+  // The 0.12 m of sideboard within split_shelf_reach of the head stays with the person.
+  EXPECT_NEAR(cut.accepted[0].centroid.x(), 0.0f, 0.1f);
+  EXPECT_NEAR(cut.accepted[0].top_height, 1.75f, 0.05f);
+  const bool shelf_rejected = std::any_of(cut.rejected.begin(), cut.rejected.end(), [](const auto& r) {
+    return r.reason == pdt::BlobRejection::kTopTooLow && r.blob.width > 0.8f;
+  });
+  EXPECT_TRUE(shelf_rejected);
+}
+
+// A person seated side-on: the thighs reach ~0.6 m from the back at seat height, lower than
+// any head, but not as far as split_shelf_width beyond split_shelf_reach. Nothing is cut.
+TEST(BlobFilter, ShelfCutKeepsTheLegsOfAPersonSeatedSideOn) {
+  pdt_test::Scene scene;
+  scene.addPerson(3.0f, 0.0f, 0.85f, 0.15f, 0.15f, 0.45f);               // trunk + head, top 1.30
+  scene.boxes.push_back({{2.9f, -0.65f, 0.42f}, {3.1f, 0.0f, 0.58f}});  // thighs, sideways
+  scene.boxes.push_back({{2.9f, -0.65f, 0.0f}, {3.1f, -0.55f, 0.42f}});  // shins
+  const auto res = filterShipped(scene, true);
+  EXPECT_EQ(res.split_blobs, 0);
+  ASSERT_EQ(res.accepted.size(), 1u);
+  EXPECT_GT(res.accepted[0].width, 0.7f);
 }
 
 // After a split only the split blob and its parts are measured again: every blob the filter

@@ -44,6 +44,10 @@ struct BlobFilterParams {
   float split_bin = 0.04f;              // m (default 0.04)
   float split_min_separation = 0.3f;    // m (default 0.3)
   float split_min_prominence = 0.12f;   // m (default 0.12)
+  // Beyond the outermost head, a part lower than min_top_height up to the blob's edge and at
+  // least this wide is cut off as furniture, m (default 0 = off).
+  float split_shelf_width = 0.0f;
+  float split_shelf_reach = 0.35f;  // m; nothing nearer the head is cut (default 0.35)
 };
 
 struct RejectedBlob {
