@@ -1,8 +1,10 @@
 #!/usr/bin/env python3
 """Train the project's HOG linear SVM (models/hog_svm_pdt.yml) on the synthetic TRAIN split.
 
-Reproduce the shipped model (deterministic; bags are generated on first use):
+Reproduce the shipped models (deterministic; bags are generated on first use):
     .venv/bin/python scripts/train_hog_svm.py --generate
+    .venv/bin/python scripts/train_hog_svm.py --posture sit --prior pdt \
+        --out models/hog_svm_seated.yml
 
 Positives: every GT person with visible_fraction >= --min-visible (partial bodies, people
 cut by the image border or hidden behind furniture included), cropped with the window the
@@ -26,8 +28,12 @@ Arguments:
   --mine-per-frame N     windows scored per frame when mining (default 40)
   --max-hard N           hard negatives added (default 6000)
   --lam F                L2 regularisation of the SVM (default 1e-3)
-  --prior {none,default} regularise towards OpenCV's default people detector (trained on
-                         real INRIA people) instead of 0 (default: default)
+  --prior {none,default,pdt}  regularise towards OpenCV's default people detector (trained
+                         on real INRIA people), or towards models/hog_svm_pdt.yml (pdt),
+                         instead of 0 (default: default)
+  --posture {any,sit}    positives: every person (any), or seated people only (sit: the
+                         seated model, its negatives then have seated heights, 0.95-1.45 m)
+                         (default: any)
   --seed N               sampling seed (default 0)
   --out PATH             model file (default models/hog_svm_pdt.yml)
 """
@@ -64,6 +70,10 @@ from pdt_hog.window import (  # noqa: E402
 RGB_TOPIC = "/mbot06/camera/rgb/image_raw"
 DEPTH_TOPIC = "/mbot06/camera/depth_registered/image_raw"
 GT_TOPIC = "/pdt/gt/persons"
+SIT = 2  # pdt/PersonGroundTruth posture
+# Heights of the negative windows' tops above the floor, m: any standing or seated person,
+# or a seated one's (the seated model scores only blobs that low).
+NEG_HEIGHTS = {"any": (1.0, 2.1), "sit": (0.95, 1.45)}
 FX = FY = 525.0
 CX, CY = 319.5, 239.5
 
@@ -150,6 +160,8 @@ def positives(f: Frame, args, rng, hog) -> list[np.ndarray]:
     for p in f.persons:
         if not p.in_view or p.visible_fraction < args.min_visible or p.bbox_width == 0:
             continue
+        if args.posture == "sit" and p.posture != SIT:
+            continue
         w = person_window(f, p)
         if w is None:
             continue
@@ -178,7 +190,7 @@ def overlaps_person(f: Frame, w: PersonWindow) -> bool:
     return False
 
 
-def random_windows(f: Frame, n: int, rng) -> list[PersonWindow]:
+def random_windows(f: Frame, n: int, rng, heights=NEG_HEIGHTS["any"]) -> list[PersonWindow]:
     """Person-shaped windows (standing or seated heights) where a blob could be: half at
     random floor points in view, half standing on a random depth pixel's floor point (on
     walls, furniture, clutter, as the segmentation's candidates are)."""
@@ -200,17 +212,17 @@ def random_windows(f: Frame, n: int, rng) -> list[PersonWindow]:
             g = t_wc[:3, :3] @ np.array([(pu - CX) * z / FX, (pv - CY) * z / FY, z]) + t_wc[:3, 3]
         g[2] = 0.0
         u, vb, zb = project(f.t_cw, g)
-        _, vt, zt = project(f.t_cw, (g[0], g[1], rng.uniform(1.0, 2.1)))
+        _, vt, zt = project(f.t_cw, (g[0], g[1], rng.uniform(*heights)))
         w = PersonWindow(u, vt, vb)
         if zb > 0.5 and zt > 0.5 and -40 < u < 680 and vb - vt > 24 and not overlaps_person(f, w):
             out.append(w)
     return out
 
 
-def negatives(frames, per_frame: int, rng, hog) -> list[np.ndarray]:
+def negatives(frames, per_frame: int, rng, hog, heights) -> list[np.ndarray]:
     feats = []
     for f in frames:
-        for w in random_windows(f, per_frame, rng):
+        for w in random_windows(f, per_frame, rng, heights):
             win = extract_window(f.bgr, w)
             if win is not None:
                 feats.append(hog.compute(win).ravel())
@@ -220,7 +232,7 @@ def negatives(frames, per_frame: int, rng, hog) -> list[np.ndarray]:
 def mine_hard(frames, w, b, args, rng, hog) -> list[np.ndarray]:
     scored = []
     for f in tqdm(frames, desc="mining", unit="frame"):
-        for pw in random_windows(f, args.mine_per_frame, rng):
+        for pw in random_windows(f, args.mine_per_frame, rng, NEG_HEIGHTS[args.posture]):
             win = extract_window(f.bgr, pw)
             if win is not None:
                 x = hog.compute(win).ravel()
@@ -245,10 +257,20 @@ def dataset(frames_by_name, names, args, rng, hog):
         frames += fr
         for f in fr:
             pos += positives(f, args, rng, hog)
-        neg += negatives(fr, args.neg_per_frame, rng, hog)
+        neg += negatives(fr, args.neg_per_frame, rng, hog, NEG_HEIGHTS[args.posture])
     x = np.array(pos + neg, np.float64)
     y = np.concatenate([np.ones(len(pos)), -np.ones(len(neg))])
     return x, y, frames
+
+
+def load_detector(path: Path) -> np.ndarray:
+    """A saved model's detector vector (weights, then the bias)."""
+    fs = cv2.FileStorage(str(path), cv2.FILE_STORAGE_READ)
+    d = fs.getNode("detector").mat()
+    fs.release()
+    if d is None:
+        sys.exit(f"{path}: no detector vector")
+    return d.astype(np.float64).ravel()
 
 
 def save(path: Path, w, b, notes: str):
@@ -278,7 +300,8 @@ def main(argv=None):
     ap.add_argument("--mine-per-frame", type=int, default=40)
     ap.add_argument("--max-hard", type=int, default=6000)
     ap.add_argument("--lam", type=float, default=1e-3)
-    ap.add_argument("--prior", choices=("none", "default"), default="default")
+    ap.add_argument("--prior", choices=("none", "default", "pdt"), default="default")
+    ap.add_argument("--posture", choices=("any", "sit"), default="any")
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--out", default=str(ROOT / "models" / "hog_svm_pdt.yml"))
     args = ap.parse_args(argv)
@@ -295,8 +318,11 @@ def main(argv=None):
     xv, yv, _ = dataset(frames_by_name, val, args, rng, hog)
     print(f"train: {len(train_frames)} frames of {len(train)} scenarios, "
           f"{int((y > 0).sum())} positives, {int((y < 0).sum())} negatives", flush=True)
-    prior = (np.array(cv2.HOGDescriptor_getDefaultPeopleDetector(), np.float64).ravel()
-             if args.prior == "default" else None)
+    prior = {"none": None,
+             "default": lambda: np.array(cv2.HOGDescriptor_getDefaultPeopleDetector(),
+                                         np.float64).ravel(),
+             "pdt": lambda: load_detector(ROOT / "models" / "hog_svm_pdt.yml")}[args.prior]
+    prior = prior() if prior else None
     if prior is not None:
         print(f"prior    train {accuracy(x, y, prior[:-1], prior[-1])}\n"
               f"         val   {accuracy(xv, yv, prior[:-1], prior[-1])}")
@@ -310,10 +336,31 @@ def main(argv=None):
     print(f"round 1  +{len(hard)} hard negatives")
     print(f"         train {accuracy(x, y, w, b)}\n         val   {accuracy(xv, yv, w, b)}")
     notes = (f"train_hog_svm.py seed={args.seed} lam={args.lam} prior={args.prior} "
+             f"posture={args.posture} "
              f"train={','.join(train)} val={','.join(val)} hard={len(hard)}; "
              "score = w.x + b (OpenCV HOG detector)")
     save(Path(args.out), w, b, notes)
     print(f"wrote {args.out}")
+    if args.posture == "sit":
+        matched_threshold(train_frames, w, b, args, rng, hog)
+
+
+def matched_threshold(frames, w, b, args, rng, hog, person_threshold: float = 0.6):
+    """The seated model's margin with the shipped person models' false-alarm rate: on fresh
+    seated-height windows away from people in the training frames, the share that
+    max(pdt, OpenCV default) scores above hog/hit_threshold; the seated threshold is the
+    margin the seated model exceeds on that same share (at least hit_threshold)."""
+    pdt_svm = load_detector(ROOT / "models" / "hog_svm_pdt.yml")
+    default = np.array(cv2.HOGDescriptor_getDefaultPeopleDetector(), np.float64).ravel()
+    x = np.array(negatives(frames, args.neg_per_frame, rng, hog, NEG_HEIGHTS["sit"]))
+    person = np.maximum(x @ pdt_svm[:-1] + pdt_svm[-1], x @ default[:-1] + default[-1])
+    seated = x @ w + b
+    rate = float(np.mean(person > person_threshold))
+    thr = max(person_threshold, float(np.quantile(seated, 1.0 - rate)))
+    print(f"false alarms on {len(x)} seated-height windows: person models "
+          f"{rate:.4f} above {person_threshold}; seated model matches at {thr:.3f} "
+          f"(hog/seated_hit_threshold)")
+    return thr
 
 
 if __name__ == "__main__":

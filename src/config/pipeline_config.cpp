@@ -210,6 +210,9 @@ PersonDetectorParams loadPersonDetectorParams(const ParamReader& r) {
   r.get("hog/stop_at_first_hit", p.hog.stop_at_first_hit);
   r.get("hog/other_scales_min_score", p.hog.other_scales_min_score);
   r.get("hog/search_strides", p.hog.search_strides);
+  r.get("hog/seated_model_path", p.hog.seated_model_path);
+  r.get("hog/seated_hit_threshold", p.hog.seated_hit_threshold);
+  r.get("hog/seated_max_top", p.hog.seated_max_top);
   r.get("haar/cascade_path", p.haar.cascade_path);
   r.get("haar/asynchronous", p.haar.asynchronous);
   r.get("haar/max_latency", p.haar.max_latency);
@@ -298,8 +301,9 @@ PipelineConfig loadPipelineConfig(const std::string& dir) {
   const YamlParams tracker = yamlFiles(dir, {"tracker.yaml"});
   c.tracker = loadTrackerParams(tracker);
   c.node = loadTrackerNodeOptions(tracker);
-  std::string& model = c.detector.hog.model_path;
-  if (!model.empty() && model.front() != '/') model = dir + "/../" + model;
+  for (std::string* model : {&c.detector.hog.model_path, &c.detector.hog.seated_model_path}) {
+    if (!model->empty() && model->front() != '/') *model = dir + "/../" + *model;
+  }
   return c;
 }
 

@@ -103,23 +103,52 @@ HogClassifier::HogClassifier(const HogParams& params) : params_(params) {
     throw std::runtime_error("HOG model '" + params_.model_path +
                              "' must have the default detector's 64x128 window for kBoth");
   }
+  if (!params_.seated_model_path.empty()) {
+    if (params_.search_strides != 0) {
+      throw std::invalid_argument("HOG seated model needs search_strides 0");
+    }
+    cv::HOGDescriptor seated;
+    loadHogModel(params_.seated_model_path, seated);
+    if (seated.winSize != hogs_.front().winSize) {
+      throw std::runtime_error("HOG seated model '" + params_.seated_model_path +
+                               "' must have the person models' window size");
+    }
+    seated_ = seated.svmDetector;
+  }
 }
 
-double HogClassifier::scoreOneWindow(const cv::Mat& window) const {
+namespace {
+
+double margin(const std::vector<float>& svm, const std::vector<float>& descriptor) {
+  const size_t n = descriptor.size();
+  double s = svm.size() > n ? svm[n] : 0.0;  // the bias, as detect() reads it
+  for (size_t i = 0; i < n; ++i) s += static_cast<double>(svm[i]) * descriptor[i];
+  return s;
+}
+
+}  // namespace
+
+double HogClassifier::scoreOneWindow(const cv::Mat& window, bool seated,
+                                     bool* by_seated) const {
   std::vector<float> descriptor;
   hogs_.front().compute(window, descriptor);
   double best = -std::numeric_limits<double>::infinity();
   for (const cv::HOGDescriptor& hog : hogs_) {
-    const std::vector<float>& w = hog.svmDetector;
-    const size_t n = descriptor.size();
-    double s = w.size() > n ? w[n] : 0.0;  // the bias, as detect() reads it
-    for (size_t i = 0; i < n; ++i) s += static_cast<double>(w[i]) * descriptor[i];
+    best = std::max(best, margin(hog.svmDetector, descriptor));
+  }
+  *by_seated = false;
+  if (seated && !seated_.empty()) {
+    const double s =
+        margin(seated_, descriptor) - params_.seated_hit_threshold + params_.hit_threshold;
+    // Only the seated model makes it a person: the caller checks such hits further.
+    *by_seated = s > best && best <= params_.hit_threshold;
     best = std::max(best, s);
   }
   return best;
 }
 
-std::optional<HogHit> HogClassifier::classify(const cv::Mat& bgr, const PersonWindow& w) const {
+std::optional<HogHit> HogClassifier::classify(const cv::Mat& bgr, const PersonWindow& w,
+                                              bool seated) const {
   const cv::Size win = hogs_.front().winSize;
   const cv::Size stride = hogs_.front().blockStride;
   const int search_px = params_.search_strides * stride.width;
@@ -135,10 +164,12 @@ std::optional<HogHit> HogClassifier::classify(const cv::Mat& bgr, const PersonWi
     if (search_px == 0) {
       // One window: its descriptor is computed once and scored by each model's SVM, instead
       // of detect() recomputing gradients and histograms per model (kBoth).
-      const double score = scoreOneWindow(region);
+      bool by_seated = false;
+      const double score = scoreOneWindow(region, seated, &by_seated);
       if (!best || score > best->score) {
         HogHit hit;
         hit.score = score;
+        hit.seated = by_seated;
         hit.rect = cv::Rect(cv::Point(static_cast<int>(origin.x),
                                       static_cast<int>(origin.y + params_.top_margin * px)),
                             cv::Size(static_cast<int>(win.width * px),

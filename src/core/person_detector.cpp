@@ -302,7 +302,9 @@ HogHit PersonDetector::classifyBlob(const cv::Mat& bgr, const cv::Mat& depth,
                                    const CameraIntrinsics& k, const FloorEstimate& floor,
                                    const Blob& b) const {
   const bool top_cut = borderContact(depth, b.bbox).top;
-  HogHit hit = hog_.classify(bgr, personWindow(b, floor, k, params_, top_cut))
+  const bool seated = hog_.hasSeatedModel() && floor.valid() && !top_cut &&
+                      b.top_height < params_.hog.seated_max_top;
+  HogHit hit = hog_.classify(bgr, personWindow(b, floor, k, params_, top_cut), seated)
                    .value_or(HogHit{-std::numeric_limits<double>::infinity(), {}, false});
   // A second try doubles the chances of a false hit: it must clear a higher bar.
   const auto retry = [&](const PersonWindow& w, float margin) {
@@ -320,6 +322,11 @@ HogHit PersonDetector::classifyBlob(const cv::Mat& bgr, const cv::Mat& depth,
   }
   if (!hit.person && params_.unverified_floor_retry && floor.source == FloorSource::kMounting) {
     retry(personWindow(b, FloorEstimate{}, k, params_, top_cut), params_.unverified_floor_margin);
+  }
+  // The seated model scores blobs of a seated height, where robots and lamps with a head on
+  // top stand too: its hits need a head of a person's size, as the upper-body layers do.
+  if (hit.person && hit.seated && headTooBroad(depth, k, hit.rect, b.centroid.z())) {
+    hit.person = false;
   }
   return hit;
 }

@@ -63,6 +63,7 @@ class DetectorNodelet : public nodelet::Nodelet {
     try {
       params = loadPersonDetectorParams(NodeHandleParams(pnh));
       resolveModelPath(params.hog.model_path);
+      resolveModelPath(params.hog.seated_model_path);
       detector_ = std::make_unique<PersonDetector>(params);
     } catch (const std::exception& e) {
       // A missing model or cascade file must not keep the node from running: degrade to
@@ -70,6 +71,7 @@ class DetectorNodelet : public nodelet::Nodelet {
       NODELET_ERROR("%s; falling back to OpenCV's default HOG people detector without the "
                     "Haar layer", e.what());
       params.hog.model = HogModel::kOpenCvDefault;
+      params.hog.seated_model_path.clear();
       params.use_haar = false;
       detector_ = std::make_unique<PersonDetector>(params);
     }

@@ -170,9 +170,10 @@ TEST(BlobFilter, ShelfCutSeparatesAPersonFromTheSideboardTheyStandAgainst) {
   // The 0.12 m of sideboard within split_shelf_reach of the head stays with the person.
   EXPECT_NEAR(cut.accepted[0].centroid.x(), 0.0f, 0.1f);
   EXPECT_NEAR(cut.accepted[0].top_height, 1.75f, 0.05f);
-  const bool shelf_rejected = std::any_of(cut.rejected.begin(), cut.rejected.end(), [](const auto& r) {
-    return r.reason == pdt::BlobRejection::kTopTooLow && r.blob.width > 0.8f;
-  });
+  const bool shelf_rejected =
+      std::any_of(cut.rejected.begin(), cut.rejected.end(), [](const auto& r) {
+        return r.reason == pdt::BlobRejection::kTopTooLow && r.blob.width > 0.8f;
+      });
   EXPECT_TRUE(shelf_rejected);
 }
 

@@ -4,13 +4,16 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include <algorithm>
 #include <cstdio>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "pcd_frame.h"
 #include "pdt/core/camera.h"
 #include "pdt/core/hog_classifier.h"
+#include "shipped_config.h"
 
 namespace {
 
@@ -188,3 +191,54 @@ TEST_F(RealFrame, OtherScalesOnlyAboveTheirMinimum) {
 }
 
 }  // namespace
+
+// The seated model (shipped config) scores a window only when the caller says the blob is
+// at a seated height; then the score is the larger of the person models' margin and the
+// seated margin shifted so that seated_hit_threshold lands on hit_threshold, and `seated`
+// says that only the seated model made the window a person.
+TEST_F(RealFrame, SeatedModelScoresOnlySeatedBlobsOnItsOwnThreshold) {
+  const pdt::HogParams shipped = pdt_test::shippedConfig().detector.hog;
+  ASSERT_FALSE(shipped.seated_model_path.empty()) << "the shipped config has no seated model";
+  pdt::HogParams p = shipped;
+  p.scales = {1.0f};
+  p.stop_at_first_hit = false;
+  const pdt::HogClassifier with_seated(p);
+  pdt::HogParams without_p = p;
+  without_p.seated_model_path.clear();
+  const pdt::HogClassifier without(without_p);
+  cv::HOGDescriptor seated;
+  pdt::loadHogModel(p.seated_model_path, seated);
+  cv::Mat noise(480, 640, CV_8UC3);
+  cv::RNG rng(5);
+  rng.fill(noise, cv::RNG::NORMAL, cv::Scalar::all(128), cv::Scalar::all(40));
+  int compared = 0;
+  for (const cv::Mat* img : {&frame_.bgr, &noise}) {
+    for (const Eigen::Vector3f& c :
+         {Eigen::Vector3f(-0.92f, 0.20f, 2.17f), Eigen::Vector3f(0.0f, 0.2f, 3.5f)}) {
+      const pdt::PersonWindow w = windowOnPclFloor(c, 1.30f);
+      const auto base = without.classify(*img, w);
+      ASSERT_TRUE(base.has_value());
+      const auto standing = with_seated.classify(*img, w, false);
+      EXPECT_EQ(standing->score, base->score);
+      EXPECT_FALSE(standing->seated);
+      const cv::Mat crop = pdt::extractWindowRegion(*img, w, 1.0f, {64, 128}, p.top_margin,
+                                                    p.body_height, 0);
+      std::vector<cv::Point> loc;
+      std::vector<double> weights;
+      seated.detect(crop, loc, weights, -1e9, cv::Size(8, 8), cv::Size(0, 0));
+      ASSERT_EQ(weights.size(), 1u);
+      const double shifted = weights[0] - p.seated_hit_threshold + p.hit_threshold;
+      const auto sitting = with_seated.classify(*img, w, true);
+      EXPECT_NEAR(sitting->score, std::max(base->score, shifted), 1e-4);
+      EXPECT_EQ(sitting->seated, shifted > base->score && base->score <= p.hit_threshold);
+      ++compared;
+    }
+  }
+  EXPECT_EQ(compared, 4);
+}
+
+TEST(HogModelFile, SeatedModelNeedsOneWindowPerScale) {
+  pdt::HogParams p = pdt_test::shippedConfig().detector.hog;
+  p.search_strides = 1;
+  EXPECT_THROW(pdt::HogClassifier c(p), std::invalid_argument);
+}

@@ -85,6 +85,21 @@ def test_same_detections_as_the_runner_on_real_frames(stem, detector, tmp_path):
         assert found > 0, "the comparison must cover detections"
 
 
+@pytest.mark.parametrize("stem", ["no_people_desk", "office_no_people", "uc3m_empty_lab"])
+def test_nobody_on_the_real_no_person_frames(stem):
+    """Issue 8's no-person target, shipped config: no detection on the REAL frames without
+    people (uc3m_empty_lab holds a humanoid robot, 1.3 m tall: a seated height, with a head
+    on shoulders), over 3 frames of one floor tracker."""
+    data = paths.require_real_data()
+    frame = {s: load for s, _, load in importer.samples(data)}[stem]()
+    det = pdt.PersonDetector.from_config()
+    t0 = frame.stamp_ns if frame.stamp_ns else importer.T0_NS
+    for i in range(3):
+        persons = det.detect(frame.bgr, importer.depth_mm(frame.depth_m), camera_of(frame),
+                             stamp=(t0 + int(round(i * 1e9 / importer.RATE_HZ))) * 1e-9)
+        assert persons == [], f"{stem} frame {i}: {persons}"
+
+
 def _tf_matrix(tr):
     q, v = tr.transform.rotation, tr.transform.translation
     x, y, z, w = q.x, q.y, q.z, q.w

@@ -39,6 +39,13 @@ struct HogParams {
   // a background strip between two people slide onto one of them (FP 79 -> 8 at 0, same
   // recall); the blob already says where the body is.
   int search_strides = 0;
+  // Seated people: a second linear SVM of ours on the same window and descriptor
+  // (scripts/train_hog_svm.py --posture sit), scored only for blobs whose top is lower than
+  // seated_max_top above a known floor; a window is a person when its margin passes
+  // seated_hit_threshold. "" = none (default). Needs search_strides 0.
+  std::string seated_model_path;
+  double seated_hit_threshold = 0.0;  // SVM margin, no unit (default 0)
+  float seated_max_top = 1.45f;       // m (default 1.45: a seated adult's head is 1.0-1.45 m)
   // Layout of a person in the window (both models): INRIA-style 16 px margins on 128 rows.
   float top_margin = 16.0f;      // window px above the head (default 16)
   float body_height = 96.0f;     // window px from head top to feet (default 96)
@@ -57,6 +64,7 @@ struct HogHit {
   double score = 0.0;  // best SVM margin over the searched windows (no unit)
   cv::Rect rect;       // the best window's body region, full-image pixels
   bool person = false; // score > hit_threshold
+  bool seated = false;  // the seated model gave the score, and no person model passed
 };
 
 // The window extracted for a PersonWindow at `scale`, with `search_px` extra window
@@ -73,17 +81,22 @@ class HogClassifier {
   explicit HogClassifier(const HogParams& params);
 
   // Best window around `w` over all scales; nullopt if no window fits the image at all.
-  std::optional<HogHit> classify(const cv::Mat& bgr, const PersonWindow& w) const;
+  // `seated`: the blob's top is at a seated height, so the seated model scores it too.
+  std::optional<HogHit> classify(const cv::Mat& bgr, const PersonWindow& w,
+                                 bool seated = false) const;
+  bool hasSeatedModel() const { return !seated_.empty(); }
 
   const cv::HOGDescriptor& descriptor() const { return hogs_.front(); }
   const HogParams& params() const { return params_; }
 
  private:
-  // The best SVM margin over the models for a crop of exactly one window.
-  double scoreOneWindow(const cv::Mat& window) const;
+  // The best SVM margin over the models for a crop of exactly one window; the seated
+  // model's margin is shifted so that its own threshold lands on hit_threshold.
+  double scoreOneWindow(const cv::Mat& window, bool seated, bool* by_seated) const;
 
   HogParams params_;
   std::vector<cv::HOGDescriptor> hogs_;  // same window size; all scored on one crop
+  std::vector<float> seated_;            // seated SVM: weights, then the bias; empty = none
 };
 
 // Loads a detector saved by train_hog_svm.py into `hog` (window size, detector vector).
