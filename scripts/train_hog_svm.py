@@ -345,11 +345,15 @@ def main(argv=None):
         matched_threshold(train_frames, w, b, args, rng, hog)
 
 
-def matched_threshold(frames, w, b, args, rng, hog, person_threshold: float = 0.6):
+def matched_threshold(frames, w, b, args, rng, hog):
     """The seated model's margin with the shipped person models' false-alarm rate: on fresh
     seated-height windows away from people in the training frames, the share that
     max(pdt, OpenCV default) scores above hog/hit_threshold; the seated threshold is the
     margin the seated model exceeds on that same share (at least hit_threshold)."""
+    import yaml
+
+    config = yaml.safe_load((ROOT / "config" / "person_detector.yaml").read_text())
+    person_threshold = float(config["hog"]["hit_threshold"])
     pdt_svm = load_detector(ROOT / "models" / "hog_svm_pdt.yml")
     default = np.array(cv2.HOGDescriptor_getDefaultPeopleDetector(), np.float64).ravel()
     x = np.array(negatives(frames, args.neg_per_frame, rng, hog, NEG_HEIGHTS["sit"]))
