@@ -26,16 +26,17 @@ hog:
   search_strides: 0
   # Seated people: a second SVM of ours on the same window and descriptor, trained on the
   # seated people of the TRAINING split only (scripts/train_hog_svm.py --posture sit --prior
-  # pdt; 31 seated person-frames, 186 positives with jitter and mirror), scored only for a
+  # pdt --extra-seeds 3: four variants of every training scenario, 732 seated positives with
+  # jitter and mirror), scored only for a
   # blob whose top is lower than seated_max_top above a known floor. A window it alone makes
   # a person must also have a head of a person's size (the head-breadth test of the
   # upper-body layers, head_shoulders/max_head_width). Relative to the package; "" = none
   # (default "").
   seated_model_path: models/hog_svm_seated.yml
   # Its margin for a person, SVM margin units (default 0.0; 0.6 here: the margin at which it
-  # raises as many false alarms as the person models at hit_threshold on 7050 seated-height
-  # windows away from people in the TRAINING frames, floored at hit_threshold; the person
-  # models raised none, so the floor holds. train_hog_svm.py --posture sit prints it).
+  # raises as many false alarms as the person models at hit_threshold on 28008 seated-height
+  # windows away from people in the TRAINING frames, floored at hit_threshold; that margin is
+  # below it, so the floor holds. train_hog_svm.py --posture sit prints it).
   seated_hit_threshold: 0.6
   # Blob tops lower than this above the floor are scored by it, metres (default 1.45: a
   # seated adult's head is 1.0-1.45 m above the floor, a standing one's 1.5-1.9 m).

@@ -3,8 +3,8 @@
 
 Reproduce the shipped models (deterministic; bags are generated on first use):
     .venv/bin/python scripts/train_hog_svm.py --generate
-    .venv/bin/python scripts/train_hog_svm.py --posture sit --prior pdt \
-        --out models/hog_svm_seated.yml
+    .venv/bin/python scripts/train_hog_svm.py --generate --posture sit --prior pdt \
+        --extra-seeds 3 --out models/hog_svm_seated.yml
 
 Positives: every GT person with visible_fraction >= --min-visible (partial bodies, people
 cut by the image border or hidden behind furniture included), cropped with the window the
@@ -35,6 +35,8 @@ Arguments:
                          seated model, its negatives then have seated heights, 0.95-1.45 m)
                          (default: any)
   --seed N               sampling seed (default 0)
+  --extra-seeds N        also N more train-split variants of every training scenario (new
+                         scenario seeds, bags <scenario>_s<seed>.bag; default 0)
   --out PATH             model file (default models/hog_svm_pdt.yml)
 """
 
@@ -95,22 +97,35 @@ def project(t_cw: np.ndarray, p_world) -> tuple[float, float, float]:
     return FX * p[0] / p[2] + CX, FY * p[1] / p[2] + CY, p[2]
 
 
-def ensure_bags(args, names: list[str]) -> list[Path]:
+# Extra variants' seeds: the library's train seed + k * this (library seeds are 1000 apart).
+EXTRA_SEED_STEP = 1
+
+
+def ensure_bags(args, names: list[str], extra_seeds: int = 0) -> list[Path]:
+    """Each scenario's train-split bag, then `extra_seeds` more train-split variants of it
+    (new seeds: other jitter, mounting and bodies, same train palette; pdt_generate --seed
+    names them <scenario>_s<seed>.bag). Train seeds stay below the eval split's."""
     from pdt_synth import generate, scenarios
 
     out = []
     for name in names:
-        # pdt_generate's naming first (pdt_generate --split train --rate 2 --all --out DIR)
-        path = Path(args.bags) / f"{name}_train.bag"
-        if not path.exists() and (Path(args.bags) / f"{name}.bag").exists():
-            path = Path(args.bags) / f"{name}.bag"
-        if not path.exists():
-            if not args.generate:
-                sys.exit(f"missing {path}; run with --generate (or pdt_generate --split train)")
-            path.parent.mkdir(parents=True, exist_ok=True)
-            print(f"generating {path} (train split, {args.rate} Hz)", flush=True)
-            generate.generate(scenarios.get(name, "train"), path, generate.Options(rate=args.rate))
-        out.append(path)
+        base = scenarios.seed_of(name, "train")
+        for k in range(extra_seeds + 1):
+            seed = None if k == 0 else base + k * EXTRA_SEED_STEP
+            assert seed is None or seed < scenarios.SEED_BASE["eval"]
+            # pdt_generate's naming first (pdt_generate --split train --rate 2 --all --out DIR)
+            stem = f"{name}_train" if seed is None else f"{name}_s{seed}"
+            path = Path(args.bags) / f"{stem}.bag"
+            if seed is None and not path.exists() and (Path(args.bags) / f"{name}.bag").exists():
+                path = Path(args.bags) / f"{name}.bag"
+            if not path.exists():
+                if not args.generate:
+                    sys.exit(f"missing {path}; run with --generate (or pdt_generate --split train)")
+                path.parent.mkdir(parents=True, exist_ok=True)
+                print(f"generating {path} (train split, {args.rate} Hz)", flush=True)
+                generate.generate(scenarios.get(name, "train", seed), path,
+                                  generate.Options(rate=args.rate))
+            out.append(path)
     return out
 
 
@@ -303,15 +318,21 @@ def main(argv=None):
     ap.add_argument("--prior", choices=("none", "default", "pdt"), default="default")
     ap.add_argument("--posture", choices=("any", "sit"), default="any")
     ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--extra-seeds", type=int, default=0)
     ap.add_argument("--out", default=str(ROOT / "models" / "hog_svm_pdt.yml"))
     args = ap.parse_args(argv)
+    if not 0 <= args.extra_seeds < 1000:
+        ap.error("--extra-seeds must be in [0, 1000): library seeds are 1000 apart")
 
     names = [n for n in args.scenarios.split(",") if n]
     val = [n for n in args.val_scenarios.split(",") if n in names]
     train = [n for n in names if n not in val]
-    bags = ensure_bags(args, names)
-    frames_by_name = {n: read_frames(p) for n, p in tqdm(list(zip(names, bags, strict=True)),
+    frames_by_name = {n: read_frames(p) for n, p in tqdm(list(zip(names, ensure_bags(args, names),
+                                                                  strict=True)),
                                                         desc="reading bags", unit="bag")}
+    for n in train:  # more variants of the training scenarios only: validation stays as is
+        for p in ensure_bags(args, [n], args.extra_seeds)[1:]:
+            frames_by_name[n] = frames_by_name[n] + read_frames(p)
     rng = np.random.default_rng(args.seed)
     hog = make_hog()
     x, y, train_frames = dataset(frames_by_name, train, args, rng, hog)
@@ -336,7 +357,7 @@ def main(argv=None):
     print(f"round 1  +{len(hard)} hard negatives")
     print(f"         train {accuracy(x, y, w, b)}\n         val   {accuracy(xv, yv, w, b)}")
     notes = (f"train_hog_svm.py seed={args.seed} lam={args.lam} prior={args.prior} "
-             f"posture={args.posture} "
+             f"posture={args.posture} extra_seeds={args.extra_seeds} "
              f"train={','.join(train)} val={','.join(val)} hard={len(hard)}; "
              "score = w.x + b (OpenCV HOG detector)")
     save(Path(args.out), w, b, notes)
