@@ -38,6 +38,8 @@ Arguments:
   --extra-seeds N        also N more train-split variants of every training scenario (new
                          scenario seeds, bags <scenario>_s<seed>.bag; default 0)
   --out PATH             model file (default models/hog_svm_pdt.yml)
+  --compare MODEL...     train nothing: score each model on one validation sample drawn
+                         the same for all (with --posture as it was trained)
 """
 
 from __future__ import annotations
@@ -319,6 +321,7 @@ def main(argv=None):
     ap.add_argument("--posture", choices=("any", "sit"), default="any")
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--extra-seeds", type=int, default=0)
+    ap.add_argument("--compare", nargs="+", metavar="MODEL")
     ap.add_argument("--out", default=str(ROOT / "models" / "hog_svm_pdt.yml"))
     args = ap.parse_args(argv)
     if not 0 <= args.extra_seeds < 1000:
@@ -330,9 +333,13 @@ def main(argv=None):
     frames_by_name = {n: read_frames(p) for n, p in tqdm(list(zip(names, ensure_bags(args, names),
                                                                   strict=True)),
                                                         desc="reading bags", unit="bag")}
-    for n in train:  # more variants of the training scenarios only: validation stays as is
+    for n in [] if args.compare else train:  # validation stays the library variants
         for p in ensure_bags(args, [n], args.extra_seeds)[1:]:
             frames_by_name[n] = frames_by_name[n] + read_frames(p)
+    if args.compare:
+        xv, yv, _ = dataset(frames_by_name, val, args, np.random.default_rng(args.seed), make_hog())
+        compare(args.compare, xv, yv, args.posture)
+        return
     rng = np.random.default_rng(args.seed)
     hog = make_hog()
     x, y, train_frames = dataset(frames_by_name, train, args, rng, hog)
@@ -364,6 +371,22 @@ def main(argv=None):
     print(f"wrote {args.out}")
     if args.posture == "sit":
         matched_threshold(train_frames, w, b, args, rng, hog)
+
+
+def compare(paths: list[str], x, y, posture: str) -> None:
+    """Each model on one validation sample, the same for all (a training run draws its
+    validation sample after its training sample, so runs on other data print other ones),
+    at margin 0 and at the configured threshold."""
+    import yaml
+
+    hog_config = yaml.safe_load((ROOT / "config" / "person_detector.yaml").read_text())["hog"]
+    thr = float(hog_config["seated_hit_threshold" if posture == "sit" else "hit_threshold"])
+    pos = y > 0
+    for path in paths:
+        d = load_detector(Path(path))
+        s = x @ d[:-1] + d[-1]
+        print(f"{path}: {accuracy(x, y, d[:-1], d[-1])}\n    at {thr}: pos recall "
+              f"{np.mean(s[pos] > thr):.4f}, neg false alarms {np.mean(s[~pos] > thr):.4f}")
 
 
 def matched_threshold(frames, w, b, args, rng, hog):

@@ -50,7 +50,7 @@ def main() -> int:
     p.add_argument("--work", type=Path, default=ROOT / "out" / "tune_hog")
     p.add_argument("--target-precision", type=float, default=0.99)
     opt = p.parse_args()
-    bags = sorted(opt.bags.glob("*.bag"))
+    bags = sorted(opt.bags.glob("*_train.bag"))  # the library variants, not --extra-seeds ones
     if not bags:
         print(f"no bags in {opt.bags}: run scripts/train_hog_svm.py --generate first")
         return 2
