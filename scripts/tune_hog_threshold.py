@@ -38,6 +38,9 @@ def scoring_config(work: Path) -> Path:
     det = cfg / "person_detector.yaml"
     text = re.sub(r"(?m)^  hit_threshold: .*$", f"  hit_threshold: {FLOOR}", det.read_text())
     text = re.sub(r"(?m)^  model_path: (?!/)(.*)$", rf"  model_path: {ROOT}/\1", text)
+    # The person models' threshold alone: the seated model has its own (train_hog_svm.py
+    # --posture sit matches it to this one).
+    text = re.sub(r"(?m)^  seated_model_path: .*$", '  seated_model_path: ""', text)
     det.write_text(text)
     return cfg
 
