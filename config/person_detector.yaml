@@ -11,7 +11,10 @@ hog:
   model_path: models/hog_svm_pdt.yml
   # SVM margin above which a window is a person, no unit (default 0.0 in the core; 0.6
   # here: the smallest margin with per-instance precision >= 0.99 on the TRAINING split,
-  # chosen by scripts/tune_hog_threshold.py, which prints the whole sweep).
+  # chosen by scripts/tune_hog_threshold.py, which prints the whole sweep, on the pipeline
+  # of 41a7630. On today's pipeline the sweep gives 0.5 (precision 0.991 against 0.994);
+  # 0.5 was measured and not taken: REAL no-person frames 0 -> 20 false positives in 30,
+  # SYNTHETIC eval pooled FP 124 -> 187, MOTA 0.914 -> 0.895).
   hit_threshold: 0.6
   # Skip the remaining scales after a person hit (default true).
   stop_at_first_hit: true
