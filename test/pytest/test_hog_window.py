@@ -39,3 +39,30 @@ def test_linear_svm_separates_and_is_deterministic():
     assert np.mean(np.sign(x @ w + b) == y) > 0.9
     w2, b2 = train_linear_svm(x, y, 1e-3)
     assert np.array_equal(w, w2) and b == b2
+
+
+def test_extra_training_variants_are_new_seeds_of_the_training_split(tmp_path):
+    import argparse
+    import re
+
+    import pytest
+    import train_hog_svm
+    from pdt_synth import scenarios
+
+    names = ["sitting", "demo"]
+    for n in names:
+        (tmp_path / f"{n}_train.bag").touch()
+        for k in (1, 2):
+            (tmp_path / f"{n}_s{scenarios.seed_of(n, 'train') + k}.bag").touch()
+    args = argparse.Namespace(bags=str(tmp_path), generate=False, rate=2.0)
+    paths = train_hog_svm.ensure_bags(args, names, extra_seeds=2)
+    assert [p.name for p in paths[:3]] == [
+        "sitting_train.bag", f"sitting_s{scenarios.seed_of('sitting', 'train') + 1}.bag",
+        f"sitting_s{scenarios.seed_of('sitting', 'train') + 2}.bag"]
+    seeds = {int(m.group(1)) for p in paths if (m := re.search(r"_s(\d+)$", p.stem))}
+    library = {scenarios.seed_of(n, s) for n in scenarios.LIBRARY for s in ("train", "eval")}
+    assert len(seeds) == 4 and not seeds & library
+    assert max(seeds) < scenarios.SEED_BASE["eval"]
+    (tmp_path / "walk_by_train.bag").touch()
+    with pytest.raises(SystemExit, match=r"walk_by_s\d+\.bag"):  # a missing variant fails
+        train_hog_svm.ensure_bags(args, ["walk_by"], extra_seeds=1)
