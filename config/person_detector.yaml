@@ -14,7 +14,7 @@ hog:
   # chosen by scripts/tune_hog_threshold.py, which prints the whole sweep, on the pipeline
   # of 41a7630. On today's pipeline the sweep gives 0.5 (precision 0.991 against 0.994);
   # 0.5 was measured and not taken: REAL no-person frames 0 -> 20 false positives in 30,
-  # SYNTHETIC eval pooled FP 124 -> 187, MOTA 0.914 -> 0.895).
+  # SYNTHETIC eval pooled FP 123 -> 187, MOTA 0.914 -> 0.895).
   hit_threshold: 0.6
   # Skip the remaining scales after a person hit (default true).
   stop_at_first_hit: true
@@ -30,11 +30,10 @@ hog:
   # Seated people: a second SVM of ours on the same window and descriptor, trained on the
   # seated people of the TRAINING split only (scripts/train_hog_svm.py --posture sit --prior
   # pdt --extra-seeds 3: four variants of every training scenario, 732 seated positives with
-  # jitter and mirror), scored only for a
-  # blob whose top is lower than seated_max_top above a known floor. A window it alone makes
-  # a person must also have a head of a person's size (the head-breadth test of the
-  # upper-body layers, head_shoulders/max_head_width). Relative to the package; "" = none
-  # (default "").
+  # jitter and mirror), scored only for a blob whose top is lower than seated_max_top above
+  # a known floor. A window it alone makes a person must also have a head of a person's
+  # size (the head-breadth test of the upper-body layers, head_shoulders/max_head_width).
+  # Relative to the package; "" = none (default "").
   seated_model_path: models/hog_svm_seated.yml
   # Its margin for a person, SVM margin units (default 0.0; 0.6 here: the margin at which it
   # raises as many false alarms as the person models at hit_threshold on 28008 seated-height

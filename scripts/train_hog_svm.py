@@ -108,6 +108,7 @@ def ensure_bags(args, names: list[str], extra_seeds: int = 0) -> list[Path]:
     (new seeds: other jitter, mounting and bodies, same train palette; pdt_generate --seed
     names them <scenario>_s<seed>.bag). Train seeds stay below the eval split's."""
     from pdt_synth import generate, scenarios
+    from pdt_synth.cli import bag_path
 
     out = []
     for name in names:
@@ -116,8 +117,7 @@ def ensure_bags(args, names: list[str], extra_seeds: int = 0) -> list[Path]:
             seed = None if k == 0 else base + k * EXTRA_SEED_STEP
             assert seed is None or seed < scenarios.SEED_BASE["eval"]
             # pdt_generate's naming first (pdt_generate --split train --rate 2 --all --out DIR)
-            stem = f"{name}_train" if seed is None else f"{name}_s{seed}"
-            path = Path(args.bags) / f"{stem}.bag"
+            path = bag_path(Path(args.bags), name, "train", seed)
             if seed is None and not path.exists() and (Path(args.bags) / f"{name}.bag").exists():
                 path = Path(args.bags) / f"{name}.bag"
             if not path.exists():
@@ -373,14 +373,18 @@ def main(argv=None):
         matched_threshold(train_frames, w, b, args, rng, hog)
 
 
+def configured_hog() -> dict:
+    """The hog section of the shipped config/person_detector.yaml."""
+    import yaml
+
+    return yaml.safe_load((ROOT / "config" / "person_detector.yaml").read_text())["hog"]
+
+
 def compare(paths: list[str], x, y, posture: str) -> None:
     """Each model on one validation sample, the same for all (a training run draws its
     validation sample after its training sample, so runs on other data print other ones),
     at margin 0 and at the configured threshold."""
-    import yaml
-
-    hog_config = yaml.safe_load((ROOT / "config" / "person_detector.yaml").read_text())["hog"]
-    thr = float(hog_config["seated_hit_threshold" if posture == "sit" else "hit_threshold"])
+    thr = float(configured_hog()["seated_hit_threshold" if posture == "sit" else "hit_threshold"])
     pos = y > 0
     for path in paths:
         d = load_detector(Path(path))
@@ -394,10 +398,7 @@ def matched_threshold(frames, w, b, args, rng, hog):
     seated-height windows away from people in the training frames, the share that
     max(pdt, OpenCV default) scores above hog/hit_threshold; the seated threshold is the
     margin the seated model exceeds on that same share (at least hit_threshold)."""
-    import yaml
-
-    config = yaml.safe_load((ROOT / "config" / "person_detector.yaml").read_text())
-    person_threshold = float(config["hog"]["hit_threshold"])
+    person_threshold = float(configured_hog()["hit_threshold"])
     pdt_svm = load_detector(ROOT / "models" / "hog_svm_pdt.yml")
     default = np.array(cv2.HOGDescriptor_getDefaultPeopleDetector(), np.float64).ravel()
     x = np.array(negatives(frames, args.neg_per_frame, rng, hog, NEG_HEIGHTS["sit"]))

@@ -65,7 +65,8 @@ def _options(args, **kw):
                             mount_error_pitch=args.mount_error_pitch, **kw)
 
 
-def _bag_path(out: Path, name: str, split: str, seed: int | None) -> Path:
+def bag_path(out: Path, name: str, split: str, seed: int | None) -> Path:
+    """<out>/<name>_<split>.bag, or <name>_s<seed>.bag for a --seed variant."""
     if out.suffix == ".bag":
         return out
     tag = f"s{seed}" if seed is not None else split
@@ -107,7 +108,7 @@ def main(argv: list[str] | None = None) -> int:
     total_frames, total_wall = 0, 0.0
     for name in names:
         scn = scenarios.get(name, args.split, args.seed)
-        path = _bag_path(args.out, name, args.split, args.seed)
+        path = bag_path(args.out, name, args.split, args.seed)
         s = generate.generate(scn, path, opt)
         print("\n".join(s.lines()), end="\n\n", flush=True)
         total_frames += s.frames
