@@ -46,23 +46,6 @@ std::optional<FloorPlane> refit(const std::vector<Eigen::Vector3f>& pts, const F
   return orientTowardsCamera(es.eigenvectors().col(0).cast<float>(), mean.cast<float>());
 }
 
-struct PlaneScore {
-  int inliers = 0;
-  int beyond = 0;
-  float value(const PlaneRansacParams& rp) const { return inliers - rp.below_weight * beyond; }
-};
-
-PlaneScore scorePlane(const std::vector<Eigen::Vector3f>& pts, const FloorPlane& pl,
-                      const PlaneRansacParams& rp) {
-  PlaneScore s;
-  for (const auto& p : pts) {
-    const float h = pl.height(p), band = rp.inlier_base + rp.inlier_sigmas * depthSigma(p.z());
-    s.inliers += std::abs(h) < band;
-    s.beyond += h <= -band;
-  }
-  return s;
-}
-
 std::vector<Eigen::Vector3f> gridSamples(const cv::Mat& points, const cv::Mat* mask,
                                          int row_begin, int step, float max_depth) {
   std::vector<Eigen::Vector3f> out;
@@ -78,7 +61,41 @@ std::vector<Eigen::Vector3f> gridSamples(const cv::Mat& points, const cv::Mat* m
   return out;
 }
 
+void scoreRange(const Eigen::Vector3f* begin, const Eigen::Vector3f* end, const FloorPlane& pl,
+                const PlaneRansacParams& rp, PlaneScore& s) {
+  for (const Eigen::Vector3f* p = begin; p != end; ++p) {
+    const float h = pl.height(*p), band = rp.inlier_base + rp.inlier_sigmas * depthSigma(p->z());
+    s.inliers += std::abs(h) < band;
+    s.beyond += h <= -band;
+  }
+}
+
 }  // namespace
+
+PlaneScore scorePlane(const std::vector<Eigen::Vector3f>& pts, const FloorPlane& pl,
+                      const PlaneRansacParams& rp) {
+  PlaneScore s;
+  scoreRange(pts.data(), pts.data() + pts.size(), pl, rp, s);
+  return s;
+}
+
+// By blocks: it stops once even all the points left as inliers could not lift the value
+// above `to_beat` (it only falls for points beyond the plane), so most hypotheses are given
+// up early.
+bool scoreExceeds(const std::vector<Eigen::Vector3f>& pts, const FloorPlane& pl,
+                  const PlaneRansacParams& rp, float to_beat, float* value) {
+  constexpr size_t kBlock = 64;
+  PlaneScore s;
+  for (size_t i = 0; i < pts.size(); i += kBlock) {
+    const size_t end = std::min(pts.size(), i + kBlock);
+    scoreRange(pts.data() + i, pts.data() + end, pl, rp, s);
+    PlaneScore bound = s;
+    bound.inliers += static_cast<int>(pts.size() - end);
+    if (!(bound.value(rp) > to_beat)) return false;
+  }
+  *value = s.value(rp);
+  return *value > to_beat;
+}
 
 std::optional<PlaneFit> fitPlaneRansac(const std::vector<Eigen::Vector3f>& pts,
                                        const PlaneRansacParams& params, const PlaneAccept& accept,
@@ -98,8 +115,8 @@ std::optional<PlaneFit> fitPlaneRansac(const std::vector<Eigen::Vector3f>& pts,
     if (n.norm() < 1e-6f) continue;
     const FloorPlane pl = orientTowardsCamera(n.normalized(), a);
     if (!accept(pl)) continue;
-    const float score = scorePlane(subset, pl, params).value(params);
-    if (score > best_score) {
+    float score = 0.0f;
+    if (scoreExceeds(subset, pl, params, best_score, &score)) {
       best_score = score;
       best = pl;
     }
@@ -131,15 +148,37 @@ std::optional<PlaneFit> fitFloor(const cv::Mat& points, const FloorParams& param
 
 namespace {
 
-// out[c] = 255 where row[c] is a candidate with depth inside the plane's inlier band
-// (planeInlier), else 0; no branches, so the loop vectorises.
-void markPlaneBand(const cv::Vec3f* row, const uchar* cand, int cols, const FloorPlane& pl,
-                   const PlaneRansacParams& rp, uchar* out) {
+// One row of the working image in structure-of-arrays form, with each pixel's inlier band
+// (planeInlier's base + sigmas * sigma_z(d), the same for every plane) and whether it is a
+// candidate with a depth reading: filled once per row, then tested against every plane.
+struct RowBands {
+  std::vector<float> x, y, z, band;
+  std::vector<uchar> valid;  // 255 = candidate with z > 0
+  explicit RowBands(int cols) : x(cols), y(cols), z(cols), band(cols), valid(cols) {}
+  void fill(const cv::Vec3f* row, const uchar* cand, int cols, const PlaneRansacParams& rp) {
+    for (int c = 0; c < cols; ++c) {
+      x[c] = row[c][0];
+      y[c] = row[c][1];
+      z[c] = row[c][2];
+      band[c] = rp.inlier_base + rp.inlier_sigmas * depthSigma(z[c]);
+      valid[c] = static_cast<uchar>(-static_cast<int>((cand[c] != 0) & (z[c] > 0.0f)));
+    }
+  }
+};
+
+// out[c] = 255 where the row's pixel c is valid and inside the plane's inlier band
+// (planeInlier), else 0. No branches and separate arrays, so the loop vectorises; the
+// height is summed in FloorPlane::height's order, so the test is planeInlier's exactly.
+void markPlaneBand(const RowBands& rb, int cols, const FloorPlane& pl, uchar* out) {
+  const float nx = pl.normal.x(), ny = pl.normal.y(), nz = pl.normal.z(), d = pl.offset;
+  const float* x = rb.x.data();
+  const float* y = rb.y.data();
+  const float* z = rb.z.data();
+  const float* band = rb.band.data();
+  const uchar* valid = rb.valid.data();
   for (int c = 0; c < cols; ++c) {
-    const Eigen::Vector3f p(row[c][0], row[c][1], row[c][2]);
-    const float band = rp.inlier_base + rp.inlier_sigmas * depthSigma(p.z());
-    const bool in = (cand[c] != 0) & (p.z() > 0.0f) & (std::abs(pl.height(p)) < band);
-    out[c] = static_cast<uchar>(-static_cast<int>(in));
+    const float h = nx * x[c] + (ny * y[c] + nz * z[c]) + d;  // Eigen's dot: a0 + (a1 + a2)
+    out[c] = valid[c] & static_cast<uchar>(-static_cast<int>(std::abs(h) < band[c]));
   }
 }
 
@@ -149,8 +188,10 @@ void markPlaneBand(const cv::Vec3f* row, const uchar* cand, int cols, const Floo
 // depth can share a plane's inlier band, but only as scattered strips.
 int markWallPieces(const cv::Mat& points, const cv::Mat& inliers, const cv::Rect& roi,
                    const FloorPlane& pl, const Eigen::Vector3f& up, float pixel_area,
-                   const WallParams& params, cv::Mat& wall_mask) {
-  cv::Mat cc;
+                   const WallParams& params, cv::Mat& components, cv::Mat& wall_mask) {
+  // A view into the reused full-size buffer: connectedComponents' create() keeps it.
+  components.create(points.size(), CV_32SC1);
+  cv::Mat cc = components(roi);
   const int n = cv::connectedComponents(inliers(roi), cc, 8, CV_32S);
   const Eigen::Vector3f along = pl.normal.cross(up).normalized();
   std::vector<float> area(n, 0.0f), lo_h(n, 1e9f), hi_h(n, -1e9f), lo_v(n, 1e9f),
@@ -197,6 +238,13 @@ int markWallPieces(const cv::Mat& points, const cv::Mat& inliers, const cv::Rect
 
 int findWalls(const cv::Mat& points, const cv::Mat& candidates, const Eigen::Vector3f& up,
               float pixel_area, const WallParams& params, cv::Mat& wall_mask) {
+  WallScratch scratch;
+  return findWalls(points, candidates, up, pixel_area, params, wall_mask, scratch);
+}
+
+int findWalls(const cv::Mat& points, const cv::Mat& candidates, const Eigen::Vector3f& up,
+              float pixel_area, const WallParams& params, cv::Mat& wall_mask,
+              WallScratch& scratch) {
   wall_mask.create(points.size(), CV_8UC1);
   wall_mask.setTo(0);
   if (!params.enabled) return 0;
@@ -220,19 +268,22 @@ int findWalls(const cv::Mat& points, const cv::Mat& candidates, const Eigen::Vec
   }
   // Then every plane's inlier mask, with each plane's inlier bounding box: components,
   // statistics and the mask only look inside it.
-  std::vector<cv::Mat> inliers(planes.size());
+  std::vector<cv::Mat>& inliers = scratch.inliers;
+  if (inliers.size() < planes.size()) inliers.resize(planes.size());
   std::vector<int> r0(planes.size(), points.rows), r1(planes.size(), -1),
       c0(planes.size(), points.cols), c1(planes.size(), -1);
-  for (cv::Mat& m : inliers) m.create(points.size(), CV_8UC1);  // every pixel is written
+  for (size_t i = 0; i < planes.size(); ++i) {
+    inliers[i].create(points.size(), CV_8UC1);  // every pixel is written
+  }
   // Row by row (the row stays in cache), plane by plane, without branches so that the
   // compiler vectorises the test: most pixels are wall candidates, and this pass was half of
   // findWalls. The boxes are merged once per row from the row's first and last inlier.
-  for (int r = 0; r < points.rows; ++r) {
-    const cv::Vec3f* row = points.ptr<cv::Vec3f>(r);
-    const uchar* cand = candidates.ptr<uchar>(r);
+  RowBands rb(points.cols);
+  for (int r = 0; r < points.rows && !planes.empty(); ++r) {
+    rb.fill(points.ptr<cv::Vec3f>(r), candidates.ptr<uchar>(r), points.cols, params.ransac);
     for (size_t i = 0; i < planes.size(); ++i) {
       uchar* m = inliers[i].ptr<uchar>(r);
-      markPlaneBand(row, cand, points.cols, planes[i], params.ransac, m);
+      markPlaneBand(rb, points.cols, planes[i], m);
       const void* first = std::memchr(m, 255, points.cols);
       if (!first) continue;
       const void* last = memrchr(m, 255, points.cols);  // glibc, as memchr from the end
@@ -246,7 +297,8 @@ int findWalls(const cv::Mat& points, const cv::Mat& candidates, const Eigen::Vec
   for (size_t i = 0; i < planes.size(); ++i) {
     if (r1[i] < 0) continue;
     const cv::Rect box(c0[i], r0[i], c1[i] - c0[i] + 1, r1[i] - r0[i] + 1);
-    total += markWallPieces(points, inliers[i], box, planes[i], up, pixel_area, params, wall_mask);
+    total += markWallPieces(points, inliers[i], box, planes[i], up, pixel_area, params,
+                            scratch.components, wall_mask);
   }
   return total;
 }

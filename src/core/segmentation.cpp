@@ -40,6 +40,9 @@ void validate(const cv::Mat& depth, const SegmentationParams& p) {
 void buildPoints(const cv::Mat& depth, const CameraIntrinsics& K, int s, cv::Mat& points) {
   const float nan = std::numeric_limits<float>::quiet_NaN();
   points.create((depth.rows + s - 1) / s, (depth.cols + s - 1) / s, CV_32FC3);
+  // x / z per column, once per image instead of a division per pixel (same value).
+  std::vector<float> x_per_z(static_cast<size_t>(points.cols));
+  for (int c = 0; c < points.cols; ++c) x_per_z[c] = (c * s - K.cx) / K.fx;
   for (int r = 0; r < points.rows; ++r) {
     const float* d = depth.ptr<float>(r * s);
     cv::Vec3f* o = points.ptr<cv::Vec3f>(r);
@@ -47,7 +50,7 @@ void buildPoints(const cv::Mat& depth, const CameraIntrinsics& K, int s, cv::Mat
     for (int c = 0; c < points.cols; ++c) {
       const float z = d[c * s];
       if (std::isfinite(z) && z > 0.0f) {
-        o[c] = cv::Vec3f((c * s - K.cx) / K.fx * z, y_per_z * z, z);
+        o[c] = cv::Vec3f(x_per_z[c] * z, y_per_z * z, z);
       } else {
         o[c] = cv::Vec3f(nan, nan, nan);
       }
@@ -72,7 +75,8 @@ void unite(std::vector<int>& parent, int a, int b) {
 void segmentRobust(const SegmentationParams& params, SegmentationResult& out) {
   const RobustSegmentationParams& rp = params.robust;
   const cv::Mat& pts = out.points;
-  cv::Mat keep(pts.size(), CV_8UC1);
+  cv::Mat& keep = out.scratch.keep;
+  keep.create(pts.size(), CV_8UC1);  // every pixel is written
   out.floor_pixels = 0;
   for (int r = 0; r < pts.rows; ++r) {
     const cv::Vec3f* row = pts.ptr<cv::Vec3f>(r);
@@ -90,13 +94,14 @@ void segmentRobust(const SegmentationParams& params, SegmentationResult& out) {
   const Eigen::Vector3f up = out.floor.valid() ? out.floor.plane.normal
                                                : Eigen::Vector3f(0.0f, -1.0f, 0.0f);
   const float s = static_cast<float>(out.downsample);
-  cv::Mat wall;
+  cv::Mat& wall = out.scratch.wall;
   out.wall_pixels = findWalls(pts, keep, up, s * s / (out.intrinsics.fx * out.intrinsics.fy),
-                              rp.walls, wall);
+                              rp.walls, wall, out.scratch.walls);
   keep.setTo(0, wall);
 
   const int rows = pts.rows, cols = pts.cols;
-  std::vector<int> parent(static_cast<size_t>(rows) * cols);
+  std::vector<int>& parent = out.scratch.union_find;
+  parent.resize(static_cast<size_t>(rows) * cols);
   std::iota(parent.begin(), parent.end(), 0);
   const auto close = [&](float za, float zb) {
     const float zm = 0.5f * (za + zb);
@@ -142,14 +147,25 @@ void segmentRobust(const SegmentationParams& params, SegmentationResult& out) {
       }
     }
   }
-  out.labels.create(pts.size(), CV_32SC1);
+  out.labels.create(pts.size(), CV_32SC1);  // continuous: pixel i is labels[i]
+  int* labels = out.labels.ptr<int>(0);
+  // Roots are the smallest index of their set, so a region's root is its first pixel in
+  // scan order: numbering the roots as they come numbers the regions 1..n in root order,
+  // and every later pixel takes its root's number.
+  int regions = 0;
   for (int r = 0; r < rows; ++r) {
     const uchar* k = keep.ptr<uchar>(r);
-    int* l = out.labels.ptr<int>(r);
-    // Roots are the smallest index of their set, so label = root + 1 is unique per region.
-    for (int c = 0; c < cols; ++c) l[c] = k[c] ? findRoot(parent, r * cols + c) + 1 : 0;
+    for (int c = 0; c < cols; ++c) {
+      const int i = r * cols + c;
+      if (!k[c]) {
+        labels[i] = 0;
+        continue;
+      }
+      const int root = findRoot(parent, i);
+      labels[i] = root == i ? ++regions : labels[root];
+    }
   }
-  out.num_regions = compactLabels(out.labels, rows * cols, params.min_region_pixels);
+  out.num_regions = compactLabels(out.labels, regions, params.min_region_pixels);
 }
 
 }  // namespace

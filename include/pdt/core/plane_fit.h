@@ -33,6 +33,22 @@ struct PlaneFit {
   int beyond = 0;    // points beyond the inlier band, on the far side from the camera
 };
 
+// A hypothesis' support: points inside the inlier band (planeInlier) and points beyond it on
+// the far side from the camera; RANSAC ranks hypotheses by value().
+struct PlaneScore {
+  int inliers = 0;
+  int beyond = 0;
+  float value(const PlaneRansacParams& rp) const { return inliers - rp.below_weight * beyond; }
+};
+
+PlaneScore scorePlane(const std::vector<Eigen::Vector3f>& pts, const FloorPlane& plane,
+                      const PlaneRansacParams& rp);
+
+// scorePlane(pts, plane, rp).value(rp) > to_beat, usually without scoring every point; when
+// true, *value is that value.
+bool scoreExceeds(const std::vector<Eigen::Vector3f>& pts, const FloorPlane& plane,
+                  const PlaneRansacParams& rp, float to_beat, float* value);
+
 // Rejects a hypothesis before it is scored (orientation / offset constraints).
 using PlaneAccept = std::function<bool(const FloorPlane&)>;
 
@@ -101,5 +117,17 @@ struct WallParams {
 // pixel_area * z^2 / cos(incidence). Returns the number of wall pixels.
 int findWalls(const cv::Mat& points, const cv::Mat& candidates, const Eigen::Vector3f& up,
               float pixel_area, const WallParams& params, cv::Mat& wall_mask);
+
+// findWalls' per-frame images, kept by a caller that runs it every frame (see
+// SegmentationScratch).
+struct WallScratch {
+  std::vector<cv::Mat> inliers;  // one inlier mask per plane
+  cv::Mat components;            // connected-component labels
+};
+
+// As above, with `scratch` reused between calls; the result is the same.
+int findWalls(const cv::Mat& points, const cv::Mat& candidates, const Eigen::Vector3f& up,
+              float pixel_area, const WallParams& params, cv::Mat& wall_mask,
+              WallScratch& scratch);
 
 }  // namespace pdt

@@ -10,6 +10,7 @@
 #include <opencv2/core.hpp>
 
 #include <optional>
+#include <vector>
 
 #include "pdt/core/camera.h"
 #include "pdt/core/floor_tracker.h"
@@ -62,6 +63,17 @@ struct SegmentationParams {
 // The stride segmentDepth uses for an image `width` columns wide (see working_width).
 int workingStride(const SegmentationParams& params, int width);
 
+// Per-frame working images of the robust mode, kept in the result so that a caller that
+// segments every frame reuses them. Allocated afresh, each is a working image's worth of
+// memory that glibc may return to the kernel and fault in, zeroed, on the next frame:
+// whether it does depends on the allocator's state (0.4 ms per frame in one benchmark
+// process, nothing measurable in pdt_offline), so the buffers do not leave it to chance.
+struct SegmentationScratch {
+  std::vector<int> union_find;  // region growing's parent per pixel
+  cv::Mat keep, wall;           // candidate and wall masks
+  WallScratch walls;
+};
+
 struct SegmentationResult {
   cv::Mat labels;       // CV_32SC1 at working resolution: 0 = none, 1..num_regions
   int num_regions = 0;
@@ -73,6 +85,7 @@ struct SegmentationResult {
   FloorTrackStatus floor_status;  // how `floor` came about (FloorTracker)
   int floor_pixels = 0; // working pixels removed as floor (robust mode)
   int wall_pixels = 0;  // working pixels removed as wall (robust mode)
+  SegmentationScratch scratch;  // the robust mode's working buffers, reused by the next frame
 };
 
 // `depth`: CV_32FC1 metres, NaN (or <= 0) invalid, as toMetricDepth produces.
