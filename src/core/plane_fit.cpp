@@ -80,10 +80,14 @@ PlaneScore scorePlane(const std::vector<Eigen::Vector3f>& pts, const FloorPlane&
 }
 
 // By blocks: it stops once even all the points left as inliers could not lift the value
-// above `to_beat` (it only falls for points beyond the plane), so most hypotheses are given
-// up early.
+// above `to_beat` (with below_weight >= 0 it only falls for points beyond the plane), so
+// most hypotheses are given up early.
 bool scoreExceeds(const std::vector<Eigen::Vector3f>& pts, const FloorPlane& pl,
                   const PlaneRansacParams& rp, float to_beat, float* value) {
+  if (rp.below_weight < 0.0f) {  // points beyond would raise the value: no bound
+    *value = scorePlane(pts, pl, rp).value(rp);
+    return *value > to_beat;
+  }
   constexpr size_t kBlock = 64;
   PlaneScore s;
   for (size_t i = 0; i < pts.size(); i += kBlock) {

@@ -147,6 +147,7 @@ void segmentRobust(const SegmentationParams& params, SegmentationResult& out) {
       }
     }
   }
+  if (!out.labels.isContinuous()) out.labels.release();  // a view handed in: not reused
   out.labels.create(pts.size(), CV_32SC1);  // continuous: pixel i is labels[i]
   int* labels = out.labels.ptr<int>(0);
   // Roots are the smallest index of their set, so a region's root is its first pixel in
