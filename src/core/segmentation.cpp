@@ -37,7 +37,10 @@ void validate(const cv::Mat& depth, const SegmentationParams& p) {
   }
 }
 
-void buildPoints(const cv::Mat& depth, const CameraIntrinsics& K, int s, cv::Mat& points) {
+// `only_labelled` (CV_32SC1 at the working size, or null): points only where it is > 0,
+// NaN elsewhere.
+void buildPoints(const cv::Mat& depth, const CameraIntrinsics& K, int s, cv::Mat& points,
+                 const cv::Mat* only_labelled = nullptr) {
   const float nan = std::numeric_limits<float>::quiet_NaN();
   points.create((depth.rows + s - 1) / s, (depth.cols + s - 1) / s, CV_32FC3);
   // x / z per column, once per image instead of a division per pixel (same value).
@@ -47,8 +50,9 @@ void buildPoints(const cv::Mat& depth, const CameraIntrinsics& K, int s, cv::Mat
     const float* d = depth.ptr<float>(r * s);
     cv::Vec3f* o = points.ptr<cv::Vec3f>(r);
     const float y_per_z = (r * s - K.cy) / K.fy;
+    const int* l = only_labelled ? only_labelled->ptr<int>(r) : nullptr;
     for (int c = 0; c < points.cols; ++c) {
-      const float z = d[c * s];
+      const float z = l && l[c] <= 0 ? nan : d[c * s];
       if (std::isfinite(z) && z > 0.0f) {
         o[c] = cv::Vec3f(x_per_z[c] * z, y_per_z * z, z);
       } else {
@@ -249,7 +253,8 @@ void restoreSegmentation(const cv::Mat& depth, const cv::Mat& labels,
   out.downsample = downsample;
   out.full_size = depth.size();
   out.intrinsics = intrinsics;
-  buildPoints(depth, intrinsics, downsample, out.points);
+  // The blob statistics and the filter read the points of labelled pixels only.
+  buildPoints(depth, intrinsics, downsample, out.points, &labels);
   labels.copyTo(out.labels);
   double max_label = 0.0;
   cv::minMaxLoc(labels, nullptr, &max_label);

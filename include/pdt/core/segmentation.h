@@ -107,7 +107,9 @@ void segmentDepth(const cv::Mat& depth, const CameraIntrinsics& intrinsics,
 
 // Rebuilds a SegmentationResult from its published parts (the labels image, the metric
 // depth it came from and the floor), so that a later stage in another nodelet can run the
-// blob filter (which needs the points to split blobs) without segmenting again.
+// blob filter (which needs the points to split blobs) without segmenting again. The points
+// are those of the labelled pixels (label > 0), NaN elsewhere: all that extractBlobs and
+// filterBlobs read.
 // Throws std::invalid_argument when `labels` (CV_32SC1) does not match depth / downsample.
 void restoreSegmentation(const cv::Mat& depth, const cv::Mat& labels,
                          const CameraIntrinsics& intrinsics, int downsample,
