@@ -9,6 +9,7 @@
 
 #include "pdt/core/plane_fit.h"
 #include "pdt/core/segmentation.h"
+#include "shipped_config.h"
 #include "synthetic_depth.h"
 
 namespace {
@@ -88,11 +89,12 @@ cv::Mat corridor(float wall_distance, float person_x) {
 
 TEST(FindWalls, ReusedScratchGivesAFreshCallsMask) {
   pdt::WallScratch scratch;
-  const pdt::WallParams params;
+  const pdt::SegmentationParams shipped = pdt_test::shippedConfig().detector.segmentation;
+  const pdt::WallParams& params = shipped.robust.walls;
   const float pixel_area = 4.0f / (kK.fx * kK.fy);
   for (const float wall : {9.0f, 4.0f, 6.5f}) {  // walls and inlier boxes change frame to frame
     pdt::SegmentationResult seg;
-    pdt::segmentDepth(corridor(wall, 2.5f), kK, pdt::SegmentationParams{}, std::nullopt, seg);
+    pdt::segmentDepth(corridor(wall, 2.5f), kK, shipped, std::nullopt, seg);
     const cv::Mat candidates(seg.points.size(), CV_8UC1, cv::Scalar(1));
     cv::Mat fresh, reused;
     const Eigen::Vector3f up(0.0f, -1.0f, 0.0f);
@@ -107,8 +109,9 @@ TEST(FindWalls, ReusedScratchGivesAFreshCallsMask) {
 
 TEST(SegmentationLabels, RegionsNumberedBySizeThenFirstPixelAcrossReusedResults) {
   pdt::SegmentationResult seg;  // reused, as the nodelet and the runner reuse theirs
+  const pdt::SegmentationParams shipped = pdt_test::shippedConfig().detector.segmentation;
   for (const float x : {2.0f, 3.0f, 2.5f}) {
-    pdt::segmentDepth(corridor(9.0f, x), kK, pdt::SegmentationParams{}, std::nullopt, seg);
+    pdt::segmentDepth(corridor(9.0f, x), kK, shipped, std::nullopt, seg);
     ASSERT_GT(seg.num_regions, 0);
     std::vector<int> count(seg.num_regions + 1, 0), first(seg.num_regions + 1, -1);
     for (int r = 0; r < seg.labels.rows; ++r) {
@@ -121,7 +124,7 @@ TEST(SegmentationLabels, RegionsNumberedBySizeThenFirstPixelAcrossReusedResults)
       }
     }
     for (int l = 1; l <= seg.num_regions; ++l) {
-      EXPECT_GE(count[l], pdt::SegmentationParams{}.min_region_pixels);
+      EXPECT_GE(count[l], shipped.min_region_pixels);
       if (l > 1) {
         EXPECT_TRUE(count[l - 1] > count[l] ||
                     (count[l - 1] == count[l] && first[l - 1] < first[l]))

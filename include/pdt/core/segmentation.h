@@ -66,8 +66,8 @@ int workingStride(const SegmentationParams& params, int width);
 // Per-frame working images of the robust mode, kept in the result so that a caller that
 // segments every frame reuses them. Allocated afresh, each is a working image's worth of
 // memory that glibc may return to the kernel and fault in, zeroed, on the next frame:
-// whether it does depends on the allocator's state (0.4 ms per frame in one benchmark
-// process, nothing measurable in pdt_offline), so the buffers do not leave it to chance.
+// whether it does depends on the allocator's state (pdt_offline shows no extra page faults;
+// a small benchmark process did), so the buffers do not leave it to chance.
 struct SegmentationScratch {
   std::vector<int> union_find;  // region growing's parent per pixel
   cv::Mat keep, wall;           // candidate and wall masks
