@@ -232,6 +232,7 @@ PersonDetectorParams loadPersonDetectorParams(const ParamReader& r) {
   r.get("head_dropout_height", p.head_dropout_height);
   r.get("head_dropout_min_top", p.head_dropout_min_top);
   r.get("head_dropout_margin", p.head_dropout_margin);
+  r.get("min_head_top", p.min_head_top);
   r.get("unverified_floor_retry", p.unverified_floor_retry);
   r.get("seated_max_top", p.seated_max_top);
   r.get("haar_silhouette", p.haar_silhouette);

@@ -323,6 +323,9 @@ HogHit PersonDetector::classifyBlob(const cv::Mat& bgr, const cv::Mat& depth,
   if (!hit.person && params_.unverified_floor_retry && floor.source == FloorSource::kMounting) {
     retry(personWindow(b, FloorEstimate{}, k, params_, top_cut), params_.unverified_floor_margin);
   }
+  if (hit.person && floor.valid() && !top_cut && b.top_height < params_.min_head_top) {
+    hit.person = false;
+  }
   // The seated model scores blobs of a seated height, where robots and lamps with a head on
   // top stand too: its hits need a head of a person's size, as the upper-body layers do.
   if (hit.person && hit.seated && headTooBroad(depth, k, hit.rect, b.centroid.z())) {

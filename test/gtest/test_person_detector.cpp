@@ -173,6 +173,42 @@ TEST_F(RealFrames, ProfileBackedByHogMarginUnderAWrongPrior) {
   EXPECT_GT(with_profile, hog_only);
 }
 
+// min_head_top: on a known floor, a HOG hit is a person only if its blob's top (the head)
+// is at least that high. With the limit between the five people's blob tops, exactly the
+// hits on taller blobs stay HOG detections; the others stay accepted blobs.
+TEST_F(RealFrames, HogHitsBelowMinHeadTopAreNotPeople) {
+  if (!load("five_people.pcd")) PDT_REQUIRE_SHARED_DATA("five_people.pcd not found");
+  const auto hogTops = [&](float min_head_top, size_t* accepted) {
+    pdt::PersonDetectorParams p = shippedParams();
+    p.use_haar = false;
+    p.min_head_top = min_head_top;
+    pdt::PersonDetector det(p);
+    const auto res = run(det);
+    EXPECT_TRUE(res.floor.valid());
+    std::vector<float> tops;
+    for (size_t i = 0; i < res.hog.size(); ++i) {
+      if (res.hog[i].person) tops.push_back(res.blobs.accepted[i].top_height);
+    }
+    *accepted = res.blobs.accepted.size();
+    std::sort(tops.begin(), tops.end());
+    return tops;
+  };
+  size_t accepted_all = 0, accepted_limited = 0;
+  const std::vector<float> all = hogTops(0.0f, &accepted_all);
+  ASSERT_GE(all.size(), 2u);
+  ASSERT_LT(all.front() + 0.02f, all.back());
+  const float limit = 0.5f * (all.front() + all.back());
+  const std::vector<float> kept = hogTops(limit, &accepted_limited);
+  const auto expected = static_cast<size_t>(
+      std::count_if(all.begin(), all.end(), [&](float t) { return t >= limit; }));
+  std::printf("HOG hits: %zu with no limit, %zu with min_head_top %.2f m\n", all.size(),
+              kept.size(), limit);
+  EXPECT_EQ(kept.size(), expected);
+  EXPECT_LT(kept.size(), all.size());
+  for (float t : kept) EXPECT_GE(t, limit);
+  EXPECT_EQ(accepted_limited, accepted_all);
+}
+
 TEST_F(RealFrames, GroundPointsOnTheFloorAndCovariancesSet) {
   if (!load("five_people.pcd")) PDT_REQUIRE_SHARED_DATA("five_people.pcd not found");
   pdt::PersonDetector det(shippedParams());
