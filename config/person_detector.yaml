@@ -153,8 +153,9 @@ head_dropout_min_top: 1.25
 # That second window is a second chance to fire, so it must beat hit_threshold by this
 # margin, SVM margin units (default 0.5; set a priori, not tuned).
 head_dropout_margin: 0.5
-# On a known floor, a HOG hit on a blob whose top is in view is a person only if that top,
-# the head, is at least this high above the floor, metres (default 0 = no limit; 1.0 here,
+# On a floor the depth confirmed (fitted or held; not the mounting prior alone, whose error
+# moves every blob's top), a HOG hit on a blob whose top is in view is a person only if that
+# top, the head, is at least this high above the floor, metres (default 0 = no limit; 1.0 here,
 # as head_shoulders/min_top_height: a seated adult's head is 1.1-1.3 m high, a standing
 # one's 1.5-1.9 m; the backs of dining chairs, 0.8-1.0 m, fool HOG). Such a blob still
 # passes blob_filter.yaml (min_top_height 0.95) and goes on as a depth-only detection.

@@ -323,7 +323,10 @@ HogHit PersonDetector::classifyBlob(const cv::Mat& bgr, const cv::Mat& depth,
   if (!hit.person && params_.unverified_floor_retry && floor.source == FloorSource::kMounting) {
     retry(personWindow(b, FloorEstimate{}, k, params_, top_cut), params_.unverified_floor_margin);
   }
-  if (hit.person && floor.valid() && !top_cut && b.top_height < params_.min_head_top) {
+  // Only on a floor the depth confirmed: under a prior alone (kMounting) a blob's top can be
+  // off by the prior's error, and the unverified-floor retry above treats it so too.
+  const bool floor_seen = floor.valid() && floor.source != FloorSource::kMounting;
+  if (hit.person && floor_seen && !top_cut && b.top_height < params_.min_head_top) {
     hit.person = false;
   }
   // The seated model scores blobs of a seated height, where robots and lamps with a head on

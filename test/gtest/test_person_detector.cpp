@@ -173,18 +173,22 @@ TEST_F(RealFrames, ProfileBackedByHogMarginUnderAWrongPrior) {
   EXPECT_GT(with_profile, hog_only);
 }
 
-// min_head_top: on a known floor, a HOG hit is a person only if its blob's top (the head)
-// is at least that high. With the limit between the five people's blob tops, exactly the
-// hits on taller blobs stay HOG detections; the others stay accepted blobs.
+// min_head_top: on a floor the depth confirmed, a HOG hit is a person only if its blob's
+// top (the head) is at least that high. With the limit between the five people's blob tops,
+// exactly the hits on taller blobs stay HOG detections; the others stay accepted blobs.
+// Under the mounting prior alone (floor fit off; this camera's prior is wrong) the tops are
+// not trusted and every hit stays.
 TEST_F(RealFrames, HogHitsBelowMinHeadTopAreNotPeople) {
   if (!load("five_people.pcd")) PDT_REQUIRE_SHARED_DATA("five_people.pcd not found");
-  const auto hogTops = [&](float min_head_top, size_t* accepted) {
+  const auto hogTops = [&](float min_head_top, size_t* accepted, bool fit_floor = true) {
     pdt::PersonDetectorParams p = shippedParams();
     p.use_haar = false;
     p.min_head_top = min_head_top;
+    p.segmentation.floor.estimate = fit_floor;
     pdt::PersonDetector det(p);
     const auto res = run(det);
     EXPECT_TRUE(res.floor.valid());
+    EXPECT_EQ(res.floor.source == pdt::FloorSource::kMounting, !fit_floor);
     std::vector<float> tops;
     for (size_t i = 0; i < res.hog.size(); ++i) {
       if (res.hog[i].person) tops.push_back(res.blobs.accepted[i].top_height);
@@ -207,6 +211,11 @@ TEST_F(RealFrames, HogHitsBelowMinHeadTopAreNotPeople) {
   EXPECT_LT(kept.size(), all.size());
   for (float t : kept) EXPECT_GE(t, limit);
   EXPECT_EQ(accepted_limited, accepted_all);
+  size_t accepted_prior = 0;
+  const std::vector<float> prior_all = hogTops(0.0f, &accepted_prior, false);
+  ASSERT_FALSE(prior_all.empty());
+  ASSERT_LT(prior_all.front(), limit);  // else this half tests nothing
+  EXPECT_EQ(hogTops(limit, &accepted_prior, false).size(), prior_all.size());
 }
 
 TEST_F(RealFrames, GroundPointsOnTheFloorAndCovariancesSet) {

@@ -48,9 +48,10 @@ struct PersonDetectorParams {
   float head_dropout_min_top = 1.25f;
   // ... and that window must beat the HOG threshold by this margin (default 0.5).
   float head_dropout_margin = 0.5f;
-  // On a known floor, a HOG hit on a blob whose top is in view is a person only if that
-  // top, the head, is at least this high, m (default 0 = no limit). A seated adult's head is
-  // 1.1-1.3 m above the floor; the backs of chairs that fool HOG are lower.
+  // On a floor the depth confirmed (not the mounting prior alone), a HOG hit on a blob whose
+  // top is in view is a person only if that top, the head, is at least this high, m
+  // (default 0 = no limit). A seated adult's head is 1.1-1.3 m above the floor; the backs of
+  // chairs that fool HOG are lower.
   float min_head_top = 0.0f;
   // When the floor is the mounting prior alone (no fit has seen it: a shiny floor, a camera
   // looking over it), its ground row can be far off. A blob HOG turned down is then also
