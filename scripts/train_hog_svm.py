@@ -1,10 +1,12 @@
 #!/usr/bin/env python3
 """Train the project's HOG linear SVM (models/hog_svm_pdt.yml) on the synthetic TRAIN split.
 
-Reproduce the shipped models (deterministic; bags are generated on first use):
+Train (deterministic on one machine; bags are generated on first use):
     .venv/bin/python scripts/train_hog_svm.py --generate
     .venv/bin/python scripts/train_hog_svm.py --generate --posture sit --prior pdt \
         --extra-seeds 3 --out models/hog_svm_seated.yml
+The first no longer reproduces the shipped person model (README, "Tests and benchmarks"):
+write to another --out to compare.
 
 Positives: every GT person with visible_fraction >= --min-visible (partial bodies, people
 cut by the image border or hidden behind furniture included), cropped with the window the
