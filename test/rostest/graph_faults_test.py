@@ -117,12 +117,20 @@ class GraphFaultsTest(unittest.TestCase):
             pid = manager_pid()
             published = dict(rospy.get_published_topics())
             if (pid is not None and pid != respawned_from and "/pdt/tracks" in published
-                    and cls.tracker_subscribed()):
+                    and cls.tracker_subscribed() and cls.camera_connected()):
                 break
             if time.time() > deadline:
                 raise RuntimeError(f"the graph did not come up (manager pid {pid})")
             time.sleep(0.5)
         time.sleep(3.0)  # every loader has loaded its nodelet
+
+    @classmethod
+    def camera_connected(cls):
+        """The stages subscribe lazily, from the tracker back to the first one: once the
+        graph has connected to this test's image publishers, the chain is complete and no
+        frame published from then on is lost to a connection still being made."""
+        images = [pub for topic, pub in cls.pubs.items() if topic.endswith("image_raw")]
+        return bool(images) and all(pub.get_num_connections() > 0 for pub in images)
 
     @staticmethod
     def tracker_subscribed():
