@@ -50,6 +50,10 @@ haar:
   # Run the cascade in a worker thread (default true; the offline runner forces false
   # unless --haar-async, for deterministic results).
   asynchronous: true
+  # Run that worker thread at SCHED_IDLE (default true): on a core shared with the frame's
+  # stages the cascade (20-30 ms when it runs) only gets the time they leave, so it never
+  # stretches a frame's latency. With false it competes with them at equal priority.
+  idle_priority: true
   # A result is used while its frame is at most this much older than the current frame, by
   # the images' stamps, seconds (default 0.1: one frame at 15 Hz plus jitter; in time, not
   # frames, so a 30 Hz camera or dropped frames keep the same staleness bound).

@@ -215,6 +215,7 @@ PersonDetectorParams loadPersonDetectorParams(const ParamReader& r) {
   r.get("hog/seated_max_top", p.hog.seated_max_top);
   r.get("haar/cascade_path", p.haar.cascade_path);
   r.get("haar/asynchronous", p.haar.asynchronous);
+  r.get("haar/idle_priority", p.haar.idle_priority);
   r.get("haar/max_latency", p.haar.max_latency);
   r.get("haar/scale_factor", p.haar.scale_factor);
   r.get("haar/min_neighbors", p.haar.min_neighbors);

@@ -1,9 +1,12 @@
 #include "pdt/core/haar_fallback.h"
 
 #include <opencv2/imgproc.hpp>
+#include <pthread.h>
+#include <sched.h>
 
 #include <algorithm>
 #include <chrono>
+#include <cstring>
 #include <memory>
 #include <stdexcept>
 
@@ -83,7 +86,16 @@ HaarFallback::HaarFallback(const HaarParams& params)
 HaarFallback::HaarFallback(const HaarParams& params, HaarDetectFn detect)
     : params_(params), detect_(std::move(detect)) {
   if (!detect_) throw std::invalid_argument("HaarFallback needs a detector");
-  if (params_.asynchronous) worker_ = std::thread([this] { workerLoop(); });
+  if (!params_.asynchronous) return;
+  worker_ = std::thread([this] { workerLoop(); });
+  if (params_.idle_priority) {
+    // Lowering a thread's policy needs no privilege; SCHED_IDLE (Linux) has no priority
+    // levels, so sched_priority must be 0. Set here, not in the worker, so that the
+    // outcome is known when the constructor returns.
+    sched_param sp{};
+    const int err = pthread_setschedparam(worker_.native_handle(), SCHED_IDLE, &sp);
+    if (err != 0) priority_error_ = std::string("SCHED_IDLE: ") + std::strerror(err);
+  }
 }
 
 HaarFallback::~HaarFallback() {
@@ -156,6 +168,8 @@ std::optional<HaarResult> HaarFallback::pollFresh(uint64_t frame_id, double stam
   if (!(stamp - r->stamp <= params_.max_latency)) return std::nullopt;
   return r;
 }
+
+std::string HaarFallback::workerPriorityError() const { return priority_error_; }
 
 uint64_t HaarFallback::droppedRequests() const {
   std::lock_guard<std::mutex> lock(mutex_);

@@ -158,6 +158,10 @@ uint64_t PersonDetector::haarDroppedRequests() const {
   return haar_ ? haar_->droppedRequests() : 0;
 }
 
+std::string PersonDetector::haarWorkerPriorityError() const {
+  return haar_ ? haar_->workerPriorityError() : std::string();
+}
+
 PersonDetection PersonDetector::makeDetection(DetectorLayer layer, double confidence,
                                               const Eigen::Vector3f& p_cam, const cv::Rect& bbox,
                                               int blob) const {

@@ -75,6 +75,11 @@ class DetectorNodelet : public nodelet::Nodelet {
       params.use_haar = false;
       detector_ = std::make_unique<PersonDetector>(params);
     }
+    const std::string priority_error = detector_->haarWorkerPriorityError();
+    if (!priority_error.empty()) {
+      NODELET_WARN("Haar worker left at normal priority (%s): on a shared core the "
+                   "cascade competes with the frame's stages", priority_error.c_str());
+    }
     double max_offset = 0.05;
     pnh.param("rgb_max_offset", max_offset, max_offset);
     pairer_ = std::make_unique<Pairer>(
@@ -86,6 +91,8 @@ class DetectorNodelet : public nodelet::Nodelet {
                  d.add("persons_in_last_frame", persons_.load());
                  d.add("haar_layer", haar_enabled_ ? "on" : "off");
                  d.add("haar_requests_replaced", detector_->haarDroppedRequests());
+                 const std::string why = detector_->haarWorkerPriorityError();
+                 d.add("haar_worker_priority", why.empty() ? "as configured" : why);
                  d.add("rgb_max_offset_s", pairer_->maxOffset());
                });
     haar_enabled_ = params.use_haar;

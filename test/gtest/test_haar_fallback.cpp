@@ -1,6 +1,8 @@
 // Haar fallback wiring: cascade loading, the asynchronous single-slot worker, frame tags
 // and the latency window. The detector is injected so the tests control its timing.
 #include <gtest/gtest.h>
+#include <pthread.h>
+#include <sched.h>
 
 #include <atomic>
 #include <chrono>
@@ -109,6 +111,33 @@ TEST(HaarFallback, SlowRequestNeitherBlocksSubmitNorQueuesStaleFrames) {
   EXPECT_EQ(results.back(), 4u);
   std::lock_guard<std::mutex> lock(m);
   EXPECT_EQ(processed, (std::vector<uint64_t>{1u, 4u}));
+}
+
+// The policy the cascade runs under, seen from inside the worker.
+int workerPolicy(bool idle_priority, std::string* error) {
+  pdt::HaarParams p;
+  p.idle_priority = idle_priority;
+  std::atomic<int> policy{-1};
+  pdt::HaarFallback f(p, [&](const pdt::HaarRequest& r) {
+    sched_param sp{};
+    int pol = -1;
+    if (pthread_getschedparam(pthread_self(), &pol, &sp) == 0) policy = pol;
+    return tagFrame(r);
+  });
+  *error = f.workerPriorityError();
+  f.submit(request(1));
+  EXPECT_TRUE(waitForResult(f).has_value());
+  return policy;
+}
+
+// On a core shared with the frame's stages, a 20-30 ms cascade at equal priority would
+// take half the core from the next frame; at SCHED_IDLE it only gets what they leave.
+TEST(HaarFallback, WorkerRunsAtIdlePriorityUnlessAskedNotTo) {
+  std::string error = "unset";
+  EXPECT_EQ(workerPolicy(true, &error), SCHED_IDLE);
+  EXPECT_EQ(error, "");
+  EXPECT_EQ(workerPolicy(false, &error), SCHED_OTHER);
+  EXPECT_EQ(error, "");
 }
 
 // Freshness is stamp time: at 15 Hz a result one frame old is used, two frames old is not;

@@ -23,6 +23,10 @@ struct HaarParams {
   // From Debian's opencv-data (Kruppa et al. upper-body cascade, 22x18 window).
   std::string cascade_path = "/usr/share/opencv4/haarcascades/haarcascade_upperbody.xml";
   bool asynchronous = true;      // false: run in the caller's thread (offline evaluation)
+  // The worker thread at SCHED_IDLE: on a core it shares with the frame's stages it gets
+  // only the time they leave, so a 20-30 ms cascade never stretches a frame's latency
+  // (default true).
+  bool idle_priority = true;
   // A result is used while its frame is at most this much older than the current one, in
   // stamp time, not frames: a camera at 30 Hz or one that drops frames keeps the same
   // staleness bound (default 0.1 s: one frame at 15 Hz plus jitter).
@@ -94,6 +98,9 @@ class HaarFallback {
 
   uint64_t droppedRequests() const;
   bool asynchronous() const { return params_.asynchronous; }
+  // Empty while the worker runs as asked (or there is none); else why it could not be
+  // lowered to idle priority (the worker then runs at the caller's priority).
+  std::string workerPriorityError() const;
 
  private:
   void workerLoop();
@@ -106,6 +113,7 @@ class HaarFallback {
   std::optional<HaarRequest> pending_;
   std::optional<HaarResult> result_;
   uint64_t dropped_ = 0;
+  std::string priority_error_;  // written once, in the constructor
   bool stop_ = false;
   std::thread worker_;
 };

@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <memory>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "pdt/core/blob_filter.h"
@@ -179,6 +180,9 @@ class PersonDetector {
 
   // Asynchronous Haar requests replaced before the worker took them (0 without Haar).
   uint64_t haarDroppedRequests() const;
+  // Why the asynchronous Haar worker could not be put at idle priority; empty when it
+  // was, or when there is no worker.
+  std::string haarWorkerPriorityError() const;
 
  private:
   PersonDetection makeDetection(DetectorLayer layer, double confidence,
