@@ -122,6 +122,8 @@ void HaarFallback::submit(HaarRequest request) {
   if (!params_.asynchronous) {
     HaarResult result = run(request);
     std::lock_guard<std::mutex> lock(mutex_);
+    ++stats_.completed;
+    stats_.last_cascade_ms = result.elapsed_ms;
     result_ = std::move(result);
     return;
   }
@@ -150,6 +152,8 @@ void HaarFallback::workerLoop() {
       result.stamp = request.stamp;
     }
     lock.lock();
+    ++stats_.completed;
+    stats_.last_cascade_ms = result.elapsed_ms;
     result_ = std::move(result);
   }
 }
@@ -165,8 +169,19 @@ std::optional<HaarResult> HaarFallback::pollFresh(uint64_t frame_id, double stam
   std::optional<HaarResult> r = poll();
   // None, or from a reset stream (frame ids and stamps start again lower).
   if (!r || r->frame_id > frame_id || r->stamp > stamp) return std::nullopt;
-  if (!(stamp - r->stamp <= params_.max_latency)) return std::nullopt;
+  if (!(stamp - r->stamp <= params_.max_latency)) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    ++stats_.stale;
+    return std::nullopt;
+  }
   return r;
+}
+
+HaarStats HaarFallback::stats() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  HaarStats s = stats_;
+  s.replaced = dropped_;
+  return s;
 }
 
 std::string HaarFallback::workerPriorityError() const { return priority_error_; }

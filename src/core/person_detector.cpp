@@ -154,9 +154,7 @@ PersonDetector::PersonDetector(const PersonDetectorParams& params, HaarDetectFn 
   }
 }
 
-uint64_t PersonDetector::haarDroppedRequests() const {
-  return haar_ ? haar_->droppedRequests() : 0;
-}
+HaarStats PersonDetector::haarStats() const { return haar_ ? haar_->stats() : HaarStats{}; }
 
 std::string PersonDetector::haarWorkerPriorityError() const {
   return haar_ ? haar_->workerPriorityError() : std::string();

@@ -90,9 +90,25 @@ class DetectorNodelet : public nodelet::Nodelet {
                  camera_.addStatus(d);
                  d.add("persons_in_last_frame", persons_.load());
                  d.add("haar_layer", haar_enabled_ ? "on" : "off");
-                 d.add("haar_requests_replaced", detector_->haarDroppedRequests());
+                 const HaarStats hs = detector_->haarStats();
+                 d.add("haar_requests_replaced", hs.replaced);
+                 d.add("haar_cascade_runs", hs.completed);
+                 d.add("haar_last_cascade_ms", hs.last_cascade_ms);
+                 d.add("haar_results_too_old", hs.stale);
                  const std::string why = detector_->haarWorkerPriorityError();
                  d.add("haar_worker_priority", why.empty() ? "as configured" : why);
+                 // At idle priority a saturated core starves the cascade: its results come
+                 // back older than haar/max_latency and the fallback is lost.
+                 const uint64_t stale = hs.stale - haar_reported_.stale;
+                 const uint64_t runs = hs.completed - haar_reported_.completed;
+                 haar_reported_ = hs;
+                 if (stale > 0 && 2 * stale >= runs) {
+                   d.mergeSummaryf(diagnostic_msgs::DiagnosticStatus::WARN,
+                                   "%lu of %lu Haar results since the last report too old to "
+                                   "use (core saturated?)",
+                                   static_cast<unsigned long>(stale),
+                                   static_cast<unsigned long>(runs));
+                 }
                  d.add("rgb_max_offset_s", pairer_->maxOffset());
                });
     haar_enabled_ = params.use_haar;
@@ -215,6 +231,7 @@ class DetectorNodelet : public nodelet::Nodelet {
   StageDiagnostics diag_;
   std::atomic<size_t> persons_{0};
   bool haar_enabled_ = false;
+  HaarStats haar_reported_;  // at the last diagnostics report (the updater's thread only)
   message_filters::Subscriber<sensor_msgs::Image> depth_sub_;
   message_filters::Subscriber<DepthBlobArray> accepted_sub_;
   message_filters::Subscriber<DepthBlobArray> rejected_sub_;

@@ -100,6 +100,7 @@ TEST(HaarFallback, SlowRequestNeitherBlocksSubmitNorQueuesStaleFrames) {
     ASSERT_EQ(done.wait_for(5s), std::future_status::ready) << "submit blocked";
   }
   EXPECT_EQ(f.droppedRequests(), 2u);  // 2 and 3 replaced before they started
+  EXPECT_EQ(f.stats().replaced, 2u);
   gate.set_value();
   std::vector<uint64_t> results;
   for (int i = 0; i < 5000 && (results.empty() || results.back() != 4u); ++i) {
@@ -165,6 +166,12 @@ TEST(HaarFallback, SynchronousModeAndLatencyWindowInTime) {
   EXPECT_TRUE(f.pollFresh(12, 12 / 30.0).has_value());  // 2 frames at 30 Hz = 67 ms: used
   f.submit(at(20, 2.0));
   EXPECT_FALSE(f.pollFresh(21, 1.0).has_value());  // stamps went back (a reset stream)
+  // Five cascade runs; only the first result was too old (a reset stream is not "old").
+  const pdt::HaarStats st = f.stats();
+  EXPECT_EQ(st.completed, 5u);
+  EXPECT_EQ(st.stale, 1u);
+  EXPECT_EQ(st.replaced, 0u);
+  EXPECT_GE(st.last_cascade_ms, 0.0);
 }
 
 }  // namespace

@@ -61,6 +61,14 @@ struct HaarResult {
   double elapsed_ms = 0.0;  // worker time spent on this request
 };
 
+// What the fallback has done since it was made (diagnostics).
+struct HaarStats {
+  uint64_t completed = 0;     // cascade runs finished
+  uint64_t replaced = 0;      // requests replaced before the worker took them
+  uint64_t stale = 0;         // finished results dropped by pollFresh as too old
+  double last_cascade_ms = 0.0;  // worker time of the newest finished run
+};
+
 using HaarDetectFn = std::function<std::vector<HaarDetection>(const HaarRequest&)>;
 
 // Crops `regions` (clipped to the image, empty ones dropped) from `bgr` into a request.
@@ -97,6 +105,7 @@ class HaarFallback {
   std::optional<HaarResult> pollFresh(uint64_t frame_id, double stamp);
 
   uint64_t droppedRequests() const;
+  HaarStats stats() const;
   bool asynchronous() const { return params_.asynchronous; }
   // Empty while the worker runs as asked (or there is none); else why it could not be
   // lowered to idle priority (the worker then runs at the caller's priority).
@@ -113,6 +122,7 @@ class HaarFallback {
   std::optional<HaarRequest> pending_;
   std::optional<HaarResult> result_;
   uint64_t dropped_ = 0;
+  HaarStats stats_;  // `replaced` is dropped_
   std::string priority_error_;  // written once, in the constructor
   bool stop_ = false;
   std::thread worker_;

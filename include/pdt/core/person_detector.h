@@ -178,11 +178,12 @@ class PersonDetector {
 
   const PersonDetectorParams& params() const { return params_; }
 
-  // Asynchronous Haar requests replaced before the worker took them (0 without Haar).
-  uint64_t haarDroppedRequests() const;
   // Why the asynchronous Haar worker could not be put at idle priority; empty when it
   // was, or when there is no worker.
   std::string haarWorkerPriorityError() const;
+  // The Haar fallback's counters (HaarStats::replaced: asynchronous requests replaced
+  // before the worker took them); all zero without Haar.
+  HaarStats haarStats() const;
 
  private:
   PersonDetection makeDetection(DetectorLayer layer, double confidence,
