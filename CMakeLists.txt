@@ -173,7 +173,8 @@ catkin_install_python(PROGRAMS
   scripts/train_hog_svm.py
   scripts/tune_hog_threshold.py
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
-install(DIRECTORY scripts/pdt_eval scripts/pdt_faults scripts/pdt_hog scripts/pdt_real scripts/pdt_synth
+install(DIRECTORY scripts/pdt_bench scripts/pdt_eval scripts/pdt_faults scripts/pdt_hog scripts/pdt_real
+  scripts/pdt_synth
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
   PATTERN __pycache__ EXCLUDE)
 

@@ -30,6 +30,9 @@ from pathlib import Path
 
 import numpy as np
 
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from pdt_bench.steal import cpu_times, steal_fraction, steal_note  # noqa: E402
+
 ROOT = Path(__file__).resolve().parent.parent
 TOPICS = {"depth": "/mbot06/camera/depth_registered/image_raw",
           "rgb": "/mbot06/camera/rgb/image_raw",
@@ -152,7 +155,7 @@ def run_rate(rospy, pubs, frames, rate, received, lock, pid):
         for table in received.values():
             table.clear()
     period = 1.0 / rate
-    cpu0, wall0 = cpu_seconds(pid), time.time()
+    cpu0, wall0, host0 = cpu_seconds(pid), time.time(), cpu_times()
     next_t = time.time()
     for i, (depth, rgb, info, odom) in enumerate(frames):
         now = rospy.Time.now()
@@ -171,7 +174,8 @@ def run_rate(rospy, pubs, frames, rate, received, lock, pid):
         time.sleep(max(0.0, next_t - time.time()))
     time.sleep(1.0)  # the last frames' outputs
     cpu = (cpu_seconds(pid) - cpu0) / (time.time() - wall0)
-    row = {"rate_hz": rate, "frames": len(frames), "manager_cpu_share": cpu}
+    row = {"rate_hz": rate, "frames": len(frames), "manager_cpu_share": cpu,
+           "steal": steal_fraction(host0, cpu_times())}
     with lock:
         for name, table in received.items():
             ms = [1e3 * (table[s] - sent[s]) for s in sent if s in table]
@@ -197,6 +201,7 @@ def run_in_manager(args):
                            "rates": [float(r) for r in args.rates],
                            "output": str(out.resolve())}.items():
             rospy.set_param(f"{name}/{key}", value)
+        host0 = cpu_times()
         loader = subprocess.Popen(["rosrun", "nodelet", "nodelet", "load", "pdt/LatencyBench",
                                    "/pdt_manager", f"__name:={name[1:]}"],
                                   stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
@@ -214,6 +219,7 @@ def run_in_manager(args):
                 if int(time.time() - t0) % 10 == 0:
                     print(f"[live latency, in manager] {time.time() - t0:.0f} s of at most "
                           f"{budget:.0f}", flush=True)
+            steal = steal_fraction(host0, cpu_times())  # the whole run: all rates
         finally:
             os.killpg(loader.pid, signal.SIGINT)
             loader.wait(timeout=30)
@@ -224,7 +230,8 @@ def run_in_manager(args):
         rate = float(c["rate_hz"])
         f = frames[frames["rate_hz"] == rate]
         row = {"rate_hz": rate, "frames": int(f.size),
-               "manager_cpu_share": float((c["process_cpu_s"] - c["source_cpu_s"]) / c["wall_s"])}
+               "manager_cpu_share": float((c["process_cpu_s"] - c["source_cpu_s"]) / c["wall_s"]),
+               "steal": steal}
         for name in [n[:-2] for n in frames.dtype.names if n.endswith("_s") and n != "sent_s"]:
             ms = 1e3 * (f[f"{name}_s"] - f["sent_s"])
             ms = ms[np.isfinite(ms)]
@@ -278,13 +285,15 @@ def print_rows(args, rows, source):
     print(f"\nLive graph latency, {Path(args.bag).name}, {args.frames} frames per rate, "
           f"manager on {core}, frames published {source}; ms from publishing the depth image "
           "to receiving each output")
-    print("| rate | output | median ms | p90 ms | max ms | dropped | manager CPU |")
-    print("|---|---|---|---|---|---|---|")
+    print("| rate | output | median ms | p90 ms | max ms | dropped | manager CPU | CPU stolen |")
+    print("|---|---|---|---|---|---|---|---|")
     for row in rows:
         for name in [k for k in ("depth_metric", "detections", "tracks") if k in row]:
             s = row[name]
             print(f"| {row['rate_hz']:.0f} Hz | /pdt/{name} | {s['median']:.2f} | {s['p90']:.2f} "
-                  f"| {s['max']:.2f} | {s['dropped']} | {100 * row['manager_cpu_share']:.0f} % |")
+                  f"| {s['max']:.2f} | {s['dropped']} | {100 * row['manager_cpu_share']:.0f} % "
+                  f"| {100 * row['steal']:.1f} % |")
+    print(steal_note(max(row["steal"] for row in rows)))
     Path(args.json).parent.mkdir(parents=True, exist_ok=True)
     Path(args.json).write_text(json.dumps({"bag": args.bag, "core": args.core,
                                            "source": source, "rows": rows}, indent=1))

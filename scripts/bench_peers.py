@@ -26,6 +26,7 @@ import rosbag
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT / "scripts"))
+from pdt_bench.steal import cpu_times, steal_fraction, steal_note  # noqa: E402
 from pdt_eval.camera import match_frame  # noqa: E402
 
 BENCH = ROOT / ".ws/devel/lib/pdt/pdt_bench_peers"
@@ -156,7 +157,7 @@ def score(dets, gt, group):
     return res
 
 
-def report(res, out, core):
+def report(res, out, core, steal):
     lines = [f"Peers on one core (core {core}), same frames, one run; ms per frame = median over "
              "runs 2..N of each frame; pdt's Haar (synchronous here) is reported apart, off "
              "the critical path as in the graph",
@@ -175,6 +176,7 @@ def report(res, out, core):
             lines.append(f"| {set_name} | {name} | {a['frames']} | {a['median_ms']:.2f} | "
                          f"{a['p90_ms']:.2f} | {ratio:.1f}x | {a['tp']} | {a['fp']} | {a['fn']} "
                          f"| {a['precision']:.3f} | {a['recall']:.3f} |")
+    lines += ["", steal_note(steal)]
     text = "\n".join(lines)
     print(text)
     (out / "peers.md").write_text(text + "\n")
@@ -213,8 +215,10 @@ def main():
           f"{args.runs} runs per method on core {args.core}", flush=True)
     cmd = ["taskset", "-c", str(args.core), str(BENCH), str(out / "frames.tsv"),
            str(out / "raw.csv"), "--runs", str(args.runs)]
+    host0 = cpu_times()
     subprocess.run(cmd, check=True, env=dict(os.environ))
-    report(score(pd.read_csv(out / "raw.csv"), gt, group), out, args.core)
+    steal = steal_fraction(host0, cpu_times())
+    report(score(pd.read_csv(out / "raw.csv"), gt, group), out, args.core, steal)
 
 
 if __name__ == "__main__":

@@ -1,0 +1,1 @@
+"""Helpers shared by the benchmark scripts (scripts/bench_*.py)."""
