@@ -224,7 +224,13 @@ class PipelineTest(unittest.TestCase):
             self.assertIn("input_rate_hz", status)
         self.assertIn(self.diagnostics_for("segmentation")["floor_source"], ("fitted", "held"))
         self.assertEqual(self.diagnostics_for("tracker")["camera_view"], "from the detections")
-        self.assertEqual(self.diagnostics_for("detector")["haar_layer"], "on")
+        detector = self.diagnostics_for("detector")
+        self.assertEqual(detector["haar_layer"], "on")
+        # The shipped config puts the asynchronous cascade at idle priority, which needs no
+        # privilege: anything else here is the system refusing it.
+        self.assertEqual(detector["haar_worker_priority"], "as configured")
+        self.assertGreaterEqual(int(detector["haar_cascade_runs"]),
+                                int(detector["haar_results_too_old"]))
 
     def diagnostics_for(self, stage):
         return next(v for k, v in self.diagnostics.items() if k.endswith(stage))
