@@ -52,7 +52,9 @@ haar:
   asynchronous: true
   # Run that worker thread at SCHED_IDLE (default true): on a core shared with the frame's
   # stages the cascade (20-30 ms when it runs) only gets the time they leave, so it never
-  # stretches a frame's latency. With false it competes with them at equal priority.
+  # stretches a frame's latency. With false it competes with them at equal priority: use
+  # that when the core is kept full on purpose (a bag played faster than real time), where
+  # an idle-priority cascade would hardly run.
   idle_priority: true
   # A result is used while its frame is at most this much older than the current frame, by
   # the images' stamps, seconds (default 0.1: one frame at 15 Hz plus jitter; in time, not
