@@ -3,7 +3,8 @@
 shipped config, the manager pinned to one core) at 15 and 30 Hz, restamped with the wall
 clock, and prints, per rate, the median / p90 / max ms from publishing the depth image to
 receiving /pdt/detections and /pdt/tracks (--peer: /pdt/depth_metric alone, the transport
-into the manager plus the first stage), the frames dropped on the way, and the manager's CPU share.
+into the manager plus the first stage), the frames dropped on the way, the manager's CPU share,
+and the share of CPU time the hypervisor stole during the run (pdt_bench/steal.py).
 
 By default the frames come from this process, as from a camera driver in its own process:
 every image is serialised and copied into the manager. --in-manager loads pdt/LatencyBench
