@@ -129,7 +129,7 @@ void HaarFallback::submit(HaarRequest request) {
   }
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    if (pending_) ++dropped_;  // never started: the newer frame matters more
+    if (pending_) ++stats_.replaced;  // never started: the newer frame matters more
     pending_ = std::move(request);
   }
   wake_.notify_one();
@@ -179,16 +179,14 @@ std::optional<HaarResult> HaarFallback::pollFresh(uint64_t frame_id, double stam
 
 HaarStats HaarFallback::stats() const {
   std::lock_guard<std::mutex> lock(mutex_);
-  HaarStats s = stats_;
-  s.replaced = dropped_;
-  return s;
+  return stats_;
 }
 
 std::string HaarFallback::workerPriorityError() const { return priority_error_; }
 
 uint64_t HaarFallback::droppedRequests() const {
   std::lock_guard<std::mutex> lock(mutex_);
-  return dropped_;
+  return stats_.replaced;
 }
 
 }  // namespace pdt

@@ -121,8 +121,7 @@ class HaarFallback {
   std::condition_variable wake_;
   std::optional<HaarRequest> pending_;
   std::optional<HaarResult> result_;
-  uint64_t dropped_ = 0;
-  HaarStats stats_;  // `replaced` is dropped_
+  HaarStats stats_;
   std::string priority_error_;  // written once, in the constructor
   bool stop_ = false;
   std::thread worker_;
