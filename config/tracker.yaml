@@ -187,3 +187,24 @@ estimate_includes_coasting: true
 # 0.25; out_and_back 0.201 / 0.57 -> 0.045 / 0.52; sitting 0.143 / 0.78 -> 0.106 / 0.73;
 # pooled coverage 0.749 -> 0.700.
 estimate_max_position_sd: 0.25
+# Whom the estimate follows: the nearest confirmed person at start, then kept while the
+# track lives (through crossings). "At start" lasts engage_settle_time after an engagement
+# begins, seconds (default 0 = the first confirmed person is kept): within it a confirmed
+# track nearer than the engaged one by more than engage_switch_margin, metres (default 0.5),
+# takes over. People are confirmed some frames apart (N-of-M hits, a partly hidden first
+# view), so the first one confirmed is often not the nearest.
+# When the engaged person's track is deleted, nobody is engaged (the estimate says "not
+# found") for up to engage_lost_wait seconds unless that person comes back (re-identified,
+# reid_gallery: the old id returns, and the engagement with it); then the nearest
+# confirmed person is engaged. A robot that lost its person searches instead of following
+# whoever else is in view (default 0 = the nearest at once). Shipped: 2.0 s, 0.5 m, and
+# reid_memory (60 s: past it the same id cannot come back). SYNTHETIC training split, the
+# five multi-person scenarios (pdt_generate --split train; pdt_offline, pdt_evaluate),
+# estimate RMSE / coverage at settle 0 / lost 0 (before) -> 2 / 60: pooled 1.392 m / 0.66
+# -> 0.242 m / 0.62; bending 1.143 / 0.96 -> 0.495 / 0.99, demo 1.768 / 0.91 -> 0.521 /
+# 0.62, long_mixed 1.629 / 0.57 -> 0.057 / 0.49, three_people 0.977 / 0.51 -> 0.117 /
+# 0.62, two_crossing 0.043 / 1.00 unchanged. Lost 10 / 20 / 30 s gave long_mixed 1.716 /
+# 0.700 / 0.057 (its person is away for 20-30 s); settle 2 with lost 0: three_people 1.351.
+engage_settle_time: 2.0
+engage_switch_margin: 0.5
+engage_lost_wait: 60.0

@@ -189,6 +189,18 @@ TrackerNodeOptions loadTrackerNodeOptions(const ParamReader& r) {
   if (!(o.estimate_max_position_sd > 0.0)) {
     throw std::invalid_argument("estimate_max_position_sd must be > 0 (.inf = no limit)");
   }
+  r.get("engage_settle_time", o.engagement.settle_time);
+  r.get("engage_switch_margin", o.engagement.switch_margin);
+  r.get("engage_lost_wait", o.engagement.lost_wait);
+  if (!(o.engagement.settle_time >= 0.0) || !std::isfinite(o.engagement.settle_time)) {
+    throw std::invalid_argument("engage_settle_time must be finite and >= 0 (0 = never switch)");
+  }
+  if (!(o.engagement.switch_margin >= 0.0)) {
+    throw std::invalid_argument("engage_switch_margin must be >= 0");
+  }
+  if (!(o.engagement.lost_wait >= 0.0)) {
+    throw std::invalid_argument("engage_lost_wait must be >= 0 (.inf = wait for that person)");
+  }
   return o;
 }
 

@@ -161,6 +161,7 @@ class TrackerNodelet : public nodelet::Nodelet {
       odometry_missing_ += s.odometry_missing ? 1 : 0;
       camera_view_given_ = session_->cameraViewGiven();
       engaged_ = session_->engagedId();
+      lost_engaged_ = session_->lostEngagedId();
     }
     if (s.odometry_missing) {
       NODELET_WARN_THROTTLE(5.0, "odometry missing or older than %.2f s at %.3f; predicting "
@@ -180,6 +181,8 @@ class TrackerNodelet : public nodelet::Nodelet {
     d.add("tracks_tentative", tentative_);
     d.add("tracks_coasting", coasting_);
     d.add("engaged_track_id", engaged_);
+    // Nonzero while the engaged person is lost and waited for (engage_lost_wait).
+    d.add("lost_engaged_track_id", lost_engaged_);
     d.add("frames_without_odometry", odometry_missing_);
     d.add("resets_time_went_back", resets_);
     d.add("camera_view", camera_view_given_ ? "from the detections"
@@ -228,6 +231,7 @@ class TrackerNodelet : public nodelet::Nodelet {
   int confirmed_ = 0, tentative_ = 0, coasting_ = 0;
   uint64_t odometry_missing_ = 0, resets_ = 0;
   std::uint32_t engaged_ = 0;
+  std::uint32_t lost_engaged_ = 0;
   bool camera_view_given_ = false;
   std::mutex odom_mutex_;
   OdometryHistory odom_;

@@ -49,7 +49,8 @@ TrackView view(const Track& t, double now) {
 
 class PyTracker {
  public:
-  explicit PyTracker(const TrackerParams& params) : tracker_(params) {}
+  PyTracker(const TrackerParams& params, const EngagementParams& engagement)
+      : tracker_(params), engagement_params_(engagement) {}
 
   std::vector<TrackView> step(double stamp,
                               const std::optional<std::tuple<double, double, double>>& odom,
@@ -79,7 +80,7 @@ class PyTracker {
     }
     if (fov) tracker_.setFieldOfView(*fov);
     tracker_.step(stamp, o, dets);
-    engaged_ = engagedTrackId(tracker_.tracks(), engaged_);
+    engaged_ = updateEngagement(tracker_.tracks(), engaged_, stamp, engagement_params_);
     for (const Track& t : tracker_.tracks()) out.push_back(view(t, stamp));
     return out;
   }
@@ -87,15 +88,16 @@ class PyTracker {
   void reset() {
     std::lock_guard<std::mutex> lock(mutex_);
     tracker_.reset();
-    engaged_ = 0;
+    engaged_ = {};
   }
 
-  uint32_t engaged() const { return engaged_; }
+  uint32_t engaged() const { return engaged_.id; }
   int rejected() const { return tracker_.status().detections_rejected; }
 
  private:
   Tracker tracker_;
-  uint32_t engaged_ = 0;
+  EngagementParams engagement_params_;
+  Engagement engaged_;
   std::mutex mutex_;
 };
 
@@ -128,7 +130,8 @@ void bindTracker(py::module_& m) {
 
   py::class_<PyTracker>(m, "_Tracker")
       .def(py::init([](const std::string& config_dir) {
-             return std::make_unique<PyTracker>(loadPipelineConfig(config_dir).tracker);
+             const PipelineConfig config = loadPipelineConfig(config_dir);
+             return std::make_unique<PyTracker>(config.tracker, config.node.engagement);
            }),
            py::arg("config_dir"))
       .def("step", &PyTracker::step, py::arg("stamp"), py::arg("odom"), py::arg("persons"),

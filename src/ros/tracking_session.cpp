@@ -20,7 +20,7 @@ FrameOutcome TrackingSession::process(const DetectedPersonArray& msg, const Odom
   if (tracker_->hasTime() && t <= tracker_->lastTime()) {
     if (tracker_->lastTime() - t <= options_.reset_backwards_time) return FrameOutcome::kOutOfOrder;
     tracker_->reset();
-    engaged_id_ = 0;
+    engagement_ = {};
     outcome = FrameOutcome::kReset;
   }
   if (!msg.header.frame_id.empty() && msg.header.frame_id != options_.base_frame) {
@@ -37,13 +37,13 @@ FrameOutcome TrackingSession::process(const DetectedPersonArray& msg, const Odom
   }
   tracker_->step(t, odom, dets);
   // Here rather than in estimate(): engagement must follow every step, published or not.
-  engaged_id_ = engagedTrackId(tracker_->tracks(), engaged_id_);
+  engagement_ = updateEngagement(tracker_->tracks(), engagement_, t, options_.engagement);
   if (odom.valid) last_odom_ = odom.pose;
   return outcome;
 }
 
 MBOTpersonGTDataPtr TrackingSession::estimate(const std_msgs::Header& header) const {
-  const Track* engaged = findTrack(tracker_->tracks(), engaged_id_);
+  const Track* engaged = findTrack(tracker_->tracks(), engagement_.id);
   const bool coasting_ok = options_.estimate_includes_coasting;
   // A coasting track only while the tracker still reports it (report_coast_time): past it
   // the prediction is a guess, not where the person is.

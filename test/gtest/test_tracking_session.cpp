@@ -90,8 +90,13 @@ TEST(TrackingSession, EstimateKeepsTheEngagedPersonThroughACrossingThenTheNeares
   const Eigen::Vector2d b0(5.0, -1.0), b1(1.5, -0.4);  // walks in, ends nearer than a
   const Eigen::Vector2d c(6.0, 1.5);                 // farthest, seen every frame
   Sessions s;
-  // a listed last: it gets the newest id, so neither creation order nor hits pick it.
-  for (int i = 0; i < 10; ++i) s.step({c, b0, a});
+  // a listed last: it gets the newest id, so neither creation order nor hits pick it. The
+  // three stand past the engagement's start window (engage_settle_time), within which a
+  // nearer person would take over: what follows is a crossing, not the start.
+  ASSERT_LT(s.shipped.node.engagement.settle_time, 5.0);
+  for (int i = 0; i < 10 || s.t < s.shipped.node.engagement.settle_time + kDt; ++i) {
+    s.step({c, b0, a});
+  }
   const std::uint32_t id_a = idNear(s.with_coasting, a);
   const std::uint32_t id_b = idNear(s.with_coasting, b0);
   const std::uint32_t id_c = idNear(s.with_coasting, c);
@@ -153,6 +158,19 @@ TEST(TrackingSession, EstimateKeepsTheEngagedPersonThroughACrossingThenTheNeares
   ASSERT_TRUE(deleted);
   EXPECT_GT(predicted, 0);
   EXPECT_GT(unreported, 0);
+  // Deleted: the robot waits for a (engage_lost_wait; re-identification would bring a's id
+  // back) and follows nobody else meanwhile. Then b, the nearest, although c has more hits.
+  const double lost_at = s.t;
+  const double wait = s.shipped.node.engagement.lost_wait;
+  ASSERT_LT(wait, 120.0);
+  while (s.t - lost_at < wait - 1.5 * kDt) {
+    s.step({b1, c});
+    ASSERT_EQ(s.with_coasting.engagedId(), 0u) << s.t - lost_at << " s after a was deleted";
+    bool found = true;
+    estimated(s.with_coasting, &found);
+    ASSERT_FALSE(found) << "b is not reported in a's place";
+  }
+  for (int i = 0; i < 3; ++i) s.step({b1, c});
   EXPECT_GT(hitsOf(s.with_coasting, id_c), hitsOf(s.with_coasting, id_b));
   EXPECT_EQ(s.with_coasting.engagedId(), id_b);
   EXPECT_EQ(s.without_coasting.engagedId(), idNear(s.without_coasting, b1));
@@ -227,6 +245,68 @@ TEST(EngagedTrack, KeptWhileItExistsElseReengaged) {
   EXPECT_EQ(pdt::engagedTrackId({track(2, TrackState::kConfirmed, 2.0, 0.0),
                                  track(1, TrackState::kConfirmed, 0.0, 2.0)}, 0), 1u)
       << "equal distance: the older id";
+}
+
+TEST(EngagedTrack, ANearerPersonConfirmedAtStartTakesOverThenTheEngagementSettles) {
+  pdt::EngagementParams p;
+  p.settle_time = 2.0;
+  p.switch_margin = 0.5;
+  std::vector<Track> tracks = {track(1, TrackState::kConfirmed, 3.5, 1.0)};
+  pdt::Engagement e = pdt::updateEngagement(tracks, {}, 10.0, p);
+  ASSERT_EQ(e.id, 1u);
+  EXPECT_DOUBLE_EQ(e.since, 10.0);
+  // Confirmed 0.9 s later, 1.3 m nearer: the nearest person at start.
+  tracks.push_back(track(2, TrackState::kConfirmed, 2.0, -0.8));
+  e = pdt::updateEngagement(tracks, e, 10.9, p);
+  EXPECT_EQ(e.id, 2u);
+  EXPECT_DOUBLE_EQ(e.since, 10.0) << "the window is the engagement's, not restarted";
+  // Within the window, but nearer by less than the margin: kept.
+  tracks.push_back(track(3, TrackState::kConfirmed, 1.9, 0.0));
+  EXPECT_EQ(pdt::updateEngagement(tracks, e, 11.0, p).id, 2u);
+  // Past the window a much nearer person does not take over (a crossing).
+  tracks.push_back(track(4, TrackState::kConfirmed, 0.8, 0.0));
+  EXPECT_EQ(pdt::updateEngagement(tracks, e, 12.5, p).id, 2u);
+  EXPECT_EQ(pdt::updateEngagement(tracks, e, 11.5, p).id, 4u);
+  // A coasting track is not taken over from.
+  tracks = {track(1, TrackState::kCoasting, 3.5, 1.0), track(5, TrackState::kCoasting, 1.0, 0.0)};
+  EXPECT_EQ(pdt::updateEngagement(tracks, {1, 10.0}, 10.5, p).id, 1u)
+      << "coasting tracks are never engaged by the rule";
+}
+
+TEST(EngagedTrack, ALostPersonIsWaitedForAndResumedWhenReidentified) {
+  pdt::EngagementParams p;
+  p.lost_wait = 5.0;
+  const std::vector<Track> both = {track(1, TrackState::kConfirmed, 2.0, 0.0),
+                                   track(2, TrackState::kConfirmed, 3.0, 1.0)};
+  pdt::Engagement e = pdt::updateEngagement(both, {}, 0.0, p);
+  ASSERT_EQ(e.id, 1u);
+  const std::vector<Track> other = {track(2, TrackState::kConfirmed, 3.0, 1.0)};
+  e = pdt::updateEngagement(other, e, 1.0, p);  // 1 deleted: nobody, not 2
+  EXPECT_EQ(e.id, 0u);
+  EXPECT_EQ(e.lost_id, 1u);
+  e = pdt::updateEngagement(other, e, 5.9, p);
+  EXPECT_EQ(e.id, 0u) << "still waiting 4.9 s after the loss";
+  // Re-identified: the old id is back, and so is the engagement.
+  pdt::Engagement back = pdt::updateEngagement(
+      {track(2, TrackState::kConfirmed, 3.0, 1.0), track(1, TrackState::kTentative, 4.0, 0.0)},
+      e, 5.9, p);
+  EXPECT_EQ(back.id, 1u);
+  EXPECT_EQ(back.lost_id, 0u);
+  // Not back within the wait: the nearest confirmed person.
+  e = pdt::updateEngagement(other, e, 6.0, p);
+  EXPECT_EQ(e.id, 2u);
+  EXPECT_EQ(e.lost_id, 0u);
+  // Without a wait the nearest is engaged at once (the core default).
+  EXPECT_EQ(pdt::engagedTrackId(other, 1), 2u);
+}
+
+TEST(EngagedTrack, ShippedConfigHasAStartWindowAndWaitsForALostPerson) {
+  const pdt::PipelineConfig c = pdt_test::shippedConfig();
+  EXPECT_GT(c.node.engagement.settle_time, 0.0);
+  EXPECT_GE(c.node.engagement.switch_margin, 0.0);
+  // As long as the re-identification gallery remembers the person: past it the same id
+  // cannot come back, so a longer wait would only be blindness.
+  EXPECT_DOUBLE_EQ(c.node.engagement.lost_wait, c.tracker.reid.memory);
 }
 
 }  // namespace

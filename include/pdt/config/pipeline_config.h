@@ -10,6 +10,7 @@
 #include "pdt/core/blob_filter.h"
 #include "pdt/core/camera.h"
 #include "pdt/core/depth_image.h"
+#include "pdt/core/engaged_track.h"
 #include "pdt/core/person_detector.h"
 #include "pdt/core/segmentation.h"
 #include "pdt/core/tracker.h"
@@ -40,6 +41,7 @@ struct TrackerNodeOptions {
   // m; the estimate reports the engaged track only while sqrt(var_x + var_y) of its
   // position is at most this (default inf: no limit).
   double estimate_max_position_sd = std::numeric_limits<double>::infinity();
+  EngagementParams engagement;  // whom the estimate follows (engage_* keys)
 };
 
 // Each throws std::invalid_argument on an unknown mode string or a mistyped key.

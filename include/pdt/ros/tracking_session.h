@@ -13,6 +13,7 @@
 #include "pdt/DetectedPersonArray.h"
 #include "pdt/MBOTpersonGTData.h"
 #include "pdt/config/pipeline_config.h"
+#include "pdt/core/engaged_track.h"
 #include "pdt/core/tracker.h"
 
 namespace pdt {
@@ -32,14 +33,16 @@ class TrackingSession {
   // message's camera view (camera_pose, fov_*) replaces the tracker's field of view.
   FrameOutcome process(const DetectedPersonArray& msg, const OdometryInput& odom);
 
-  // The engaged person (pdt/core/engaged_track.h: kept while the track exists, else the nearest
-  // confirmed track); posePerson in base_frame. foundperson is false while nobody is engaged
+  // The engaged person (pdt/core/engaged_track.h: the nearest confirmed track at start, then
+  // kept while the track exists); posePerson in base_frame. foundperson is false while nobody is engaged
   // or the engaged track coasts and estimate_includes_coasting is off: another person is
   // not reported instead, since the robot is still engaged with the one it lost.
   MBOTpersonGTDataPtr estimate(const std_msgs::Header& header) const;
 
   // The engaged track's id, 0 = nobody (the runner writes it beside the estimate).
-  std::uint32_t engagedId() const { return engaged_id_; }
+  std::uint32_t engagedId() const { return engagement_.id; }
+  // The engaged person whose track was deleted and is waited for (engage_lost_wait), 0 = none.
+  std::uint32_t lostEngagedId() const { return engagement_.lost_id; }
 
   // Whether any message so far carried the camera's view; until one does the tracker uses
   // the core's default field of view (a Kinect v1 at the default mount).
@@ -52,7 +55,7 @@ class TrackingSession {
   std::unique_ptr<Tracker> tracker_;
   TrackerNodeOptions options_;
   Pose2D last_odom_;
-  std::uint32_t engaged_id_ = 0;
+  Engagement engagement_;
   bool camera_view_given_ = false;
 };
 
