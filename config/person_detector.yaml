@@ -68,6 +68,17 @@ haar:
   max_region_side: 200
   # Smallest window tried in the (downscaled) region, pixels (default 24).
   min_size: 24
+  # A region whose picture has not changed since the cascade last ran on it gets that run's
+  # detections again instead of a new 20-30 ms run (a robot standing in a room without
+  # people would otherwise run it on the same furniture at the camera's rate). Unchanged:
+  # nearly the same box (90 % overlap: depth noise moves a blob's box by a pixel or two) and
+  # no 8x8-pixel block's mean grey level moved by more than this, grey levels (default 0:
+  # always run; 4 here: camera noise moves a block mean by well under 1 level, a moving arm
+  # or a person stepping in by tens).
+  reuse_max_grey_step: 4.0
+  # A reused result is at most this old, by the images' stamps, seconds (default 1.0): every
+  # region is scanned afresh at least this often.
+  reuse_max_age: 1.0
 # Depth head-and-shoulders profile (src/core/head_shoulders.cpp) for a close person whose
 # legs are below the image, where no whole-body HOG window fits; needs no floor. It looks at
 # every blob HOG did not confirm whose bottom leaves the image and whose top does not.

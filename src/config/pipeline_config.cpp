@@ -233,6 +233,11 @@ PersonDetectorParams loadPersonDetectorParams(const ParamReader& r) {
   r.get("haar/min_neighbors", p.haar.min_neighbors);
   r.get("haar/max_region_side", p.haar.max_region_side);
   r.get("haar/min_size", p.haar.min_size);
+  r.get("haar/reuse_max_grey_step", p.haar.reuse_max_grey_step);
+  r.get("haar/reuse_max_age", p.haar.reuse_max_age);
+  if (!(p.haar.reuse_max_grey_step >= 0.0) || !(p.haar.reuse_max_age >= 0.0)) {
+    throw std::invalid_argument("haar/reuse_max_grey_step and haar/reuse_max_age must be >= 0");
+  }
   r.get("use_haar", p.use_haar);
   r.get("emit_depth_only", p.emit_depth_only);
   r.get("default_person_height", p.default_person_height);

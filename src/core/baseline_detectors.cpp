@@ -83,7 +83,15 @@ std::vector<BaselineHit> FullFrameHog::detect(const cv::Mat& bgr) const {
   return out;
 }
 
-FullFrameHaar::FullFrameHaar(const HaarParams& params) : cascade_(params) {}
+namespace {
+// The peer is the plain cascade on every frame, not pdt's reuse of unchanged regions.
+HaarParams everyFrame(HaarParams p) {
+  p.reuse_max_grey_step = 0.0;
+  return p;
+}
+}  // namespace
+
+FullFrameHaar::FullFrameHaar(const HaarParams& params) : cascade_(everyFrame(params)) {}
 
 std::vector<BaselineHit> FullFrameHaar::detect(const cv::Mat& bgr) {
   std::vector<BaselineHit> out;

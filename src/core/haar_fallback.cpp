@@ -47,44 +47,98 @@ HaarCascadeDetector::HaarCascadeDetector(const HaarParams& params) : params_(par
   }
 }
 
-std::vector<HaarDetection> HaarCascadeDetector::detect(const HaarRequest& request) {
+bool sameRegionPicture(const HaarRegion& before, const HaarRegion& now, double max_grey_step) {
+  const cv::Rect common = before.rect & now.rect;
+  const double larger = std::max(before.rect.area(), now.rect.area());
+  if (common.empty() || common.area() < kReuseMinOverlap * larger) return false;
+  if (before.gray.type() != CV_8UC1 || now.gray.type() != CV_8UC1 ||
+      before.gray.size() != before.rect.size() || now.gray.size() != now.rect.size()) {
+    return false;
+  }
+  // Block means, not pixels: a pixel's noise is a few grey levels, an 8x8 block's mean
+  // hardly moves unless something in the picture did.
+  const cv::Size blocks(std::max(1, common.width / 8), std::max(1, common.height / 8));
+  cv::Mat a, b, step;
+  cv::resize(before.gray(common - before.rect.tl()), a, blocks, 0, 0, cv::INTER_AREA);
+  cv::resize(now.gray(common - now.rect.tl()), b, blocks, 0, 0, cv::INTER_AREA);
+  cv::absdiff(a, b, step);
+  double largest = 0.0;
+  cv::minMaxLoc(step, nullptr, &largest);
+  return largest <= max_grey_step;
+}
+
+std::vector<HaarDetection> HaarCascadeDetector::runCascade(const HaarRegion& region) {
   std::vector<HaarDetection> out;
+  const int side = std::max(region.gray.cols, region.gray.rows);
+  const double s =
+      side > params_.max_region_side ? static_cast<double>(params_.max_region_side) / side : 1.0;
+  cv::Mat small, equalized;
+  if (s < 1.0) {
+    cv::resize(region.gray, small, cv::Size(), s, s, cv::INTER_AREA);
+  } else {
+    small = region.gray;
+  }
+  cv::equalizeHist(small, equalized);  // not in place: the crop is kept for reuse
   std::vector<cv::Rect> hits;
   std::vector<int> neighbours;
-  cv::Mat small;
-  for (const HaarRegion& region : request.regions) {
-    const int side = std::max(region.gray.cols, region.gray.rows);
-    const double s = side > params_.max_region_side
-                         ? static_cast<double>(params_.max_region_side) / side
-                         : 1.0;
-    if (s < 1.0) {
-      cv::resize(region.gray, small, cv::Size(), s, s, cv::INTER_AREA);
-    } else {
-      small = region.gray;
-    }
-    cv::equalizeHist(small, small);
-    cascade_.detectMultiScale(small, hits, neighbours, params_.scale_factor,
-                              params_.min_neighbors, 0,
-                              cv::Size(params_.min_size, params_.min_size));
-    for (size_t i = 0; i < hits.size(); ++i) {
-      const cv::Rect& h = hits[i];
-      HaarDetection d;
-      d.rect = cv::Rect(region.rect.x + static_cast<int>(h.x / s),
-                        region.rect.y + static_cast<int>(h.y / s),
-                        static_cast<int>(h.width / s), static_cast<int>(h.height / s));
-      d.neighbours = i < neighbours.size() ? neighbours[i] : 0;
-      out.push_back(d);
-    }
+  cascade_.detectMultiScale(equalized, hits, neighbours, params_.scale_factor,
+                            params_.min_neighbors, 0,
+                            cv::Size(params_.min_size, params_.min_size));
+  for (size_t i = 0; i < hits.size(); ++i) {
+    const cv::Rect& h = hits[i];
+    HaarDetection d;
+    d.rect = cv::Rect(region.rect.x + static_cast<int>(h.x / s),
+                      region.rect.y + static_cast<int>(h.y / s),
+                      static_cast<int>(h.width / s), static_cast<int>(h.height / s));
+    d.neighbours = i < neighbours.size() ? neighbours[i] : 0;
+    out.push_back(d);
   }
   return out;
 }
 
+const HaarCascadeDetector::Remembered* HaarCascadeDetector::unchanged(const HaarRegion& region,
+                                                                      double stamp) const {
+  if (!(params_.reuse_max_grey_step > 0.0)) return nullptr;
+  for (const Remembered& r : remembered_) {
+    const double age = stamp - r.stamp;  // negative: the stream went back (a looped bag)
+    if (!(age >= 0.0 && age <= params_.reuse_max_age)) continue;
+    if (sameRegionPicture(r.region, region, params_.reuse_max_grey_step)) return &r;
+  }
+  return nullptr;
+}
+
+std::vector<HaarDetection> HaarCascadeDetector::detect(const HaarRequest& request) {
+  std::vector<HaarDetection> out;
+  std::vector<Remembered> now;
+  for (const HaarRegion& region : request.regions) {
+    Remembered entry;
+    if (const Remembered* before = unchanged(region, request.stamp)) {
+      // The picture and stamp of the run itself, so slow drift adds up against them.
+      entry = *before;
+      ++regions_reused_;
+    } else {
+      entry.region = region;
+      entry.stamp = request.stamp;
+      entry.detections = runCascade(region);
+      ++regions_run_;
+    }
+    out.insert(out.end(), entry.detections.begin(), entry.detections.end());
+    now.push_back(std::move(entry));
+  }
+  if (params_.reuse_max_grey_step > 0.0) remembered_ = std::move(now);
+  return out;
+}
+
 HaarFallback::HaarFallback(const HaarParams& params)
-    : HaarFallback(params, [det = std::make_shared<HaarCascadeDetector>(params)](
-                               const HaarRequest& r) { return det->detect(r); }) {}
+    : HaarFallback(params, std::make_shared<HaarCascadeDetector>(params), {}) {}
 
 HaarFallback::HaarFallback(const HaarParams& params, HaarDetectFn detect)
-    : params_(params), detect_(std::move(detect)) {
+    : HaarFallback(params, nullptr, std::move(detect)) {}
+
+HaarFallback::HaarFallback(const HaarParams& params, std::shared_ptr<HaarCascadeDetector> cascade,
+                           HaarDetectFn detect)
+    : params_(params), cascade_(std::move(cascade)), detect_(std::move(detect)) {
+  if (cascade_) detect_ = [c = cascade_.get()](const HaarRequest& r) { return c->detect(r); };
   if (!detect_) throw std::invalid_argument("HaarFallback needs a detector");
   if (!params_.asynchronous) return;
   worker_ = std::thread([this] { workerLoop(); });
@@ -178,8 +232,16 @@ std::optional<HaarResult> HaarFallback::pollFresh(uint64_t frame_id, double stam
 }
 
 HaarStats HaarFallback::stats() const {
-  std::lock_guard<std::mutex> lock(mutex_);
-  return stats_;
+  HaarStats s;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    s = stats_;
+  }
+  if (cascade_) {
+    s.regions_run = cascade_->regionsRun();
+    s.regions_reused = cascade_->regionsReused();
+  }
+  return s;
 }
 
 std::string HaarFallback::workerPriorityError() const { return priority_error_; }

@@ -95,6 +95,8 @@ class DetectorNodelet : public nodelet::Nodelet {
                  d.add("haar_cascade_runs", hs.completed);
                  d.add("haar_last_cascade_ms", hs.last_cascade_ms);
                  d.add("haar_results_too_old", hs.stale);
+                 d.add("haar_regions_scanned", hs.regions_run);
+                 d.add("haar_regions_reused_unchanged", hs.regions_reused);
                  const std::string why = detector_->haarWorkerPriorityError();
                  d.add("haar_worker_priority", why.empty() ? "as configured" : why);
                  // At idle priority a saturated core starves the cascade: its results come

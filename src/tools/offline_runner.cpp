@@ -401,6 +401,7 @@ int main(int argc, char** argv) {
       {"hog_model", jsonString(config.detector.hog.model == pdt::HogModel::kOpenCvDefault ? "opencv_default"
                                : config.detector.hog.model == pdt::HogModel::kFile ? "file" : "both")},
       {"hog_model_path", jsonString(absolute(config.detector.hog.model_path))}};
+  const pdt::HaarStats haar = pipeline ? pipeline->haarStats() : pdt::HaarStats{};
   const std::vector<std::pair<std::string, std::string>> counts = {
       {"depth_messages", std::to_string(c.depth)}, {"rgb_messages", std::to_string(c.rgb)},
       {"unpaired_depth", std::to_string(c.unpaired_depth)},
@@ -412,7 +413,10 @@ int main(int argc, char** argv) {
       {"late", std::to_string(c.late)},
       {"camera_info_messages", std::to_string(c.camera_info)},
       {"mounting", pdt::jsonObject(mounts, 3)}, {"floor", pdt::jsonObject(floor_json, 3)},
-      {"skipped", pdt::jsonObject(skipped, 3)}, {"corrupt_messages", pdt::jsonObject(corrupt, 3)}};
+      {"skipped", pdt::jsonObject(skipped, 3)}, {"corrupt_messages", pdt::jsonObject(corrupt, 3)},
+      {"haar", pdt::jsonObject({{"cascade_runs", std::to_string(haar.completed)},
+                                {"regions_scanned", std::to_string(haar.regions_run)},
+                                {"regions_reused", std::to_string(haar.regions_reused)}}, 3)}};
   // What was read: the topics used and how they were chosen, the stamp offset.
   const pdt::TopicSelection& sel = input->selection();
   auto topicJson = [](const pdt::SelectedTopic& t) {

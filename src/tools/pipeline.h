@@ -42,6 +42,8 @@ class Pipeline {
   std::optional<FrameOutput> process(const RgbdFrame& frame, const OdometryInput& odom,
                                      std::uint64_t index, std::string& skip);
 
+  // The integrated detector's Haar fallback counts (zeros for the other variants).
+  HaarStats haarStats() const { return detector_ ? detector_->haarStats() : HaarStats{}; }
   const TrackingSession& session() const { return session_; }
   TrackingSession& session() { return session_; }
 

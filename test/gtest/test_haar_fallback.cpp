@@ -15,6 +15,7 @@
 
 #include "pcd_frame.h"
 #include "pdt/core/haar_fallback.h"
+#include "shipped_config.h"
 
 namespace {
 
@@ -172,6 +173,93 @@ TEST(HaarFallback, SynchronousModeAndLatencyWindowInTime) {
   EXPECT_EQ(st.stale, 1u);
   EXPECT_EQ(st.replaced, 0u);
   EXPECT_GE(st.last_cascade_ms, 0.0);
+}
+
+// The real five_people frame with camera noise of `sigma` grey levels (fixed seed).
+cv::Mat noisy(const cv::Mat& bgr, double sigma, int seed) {
+  cv::Mat noise(bgr.size(), CV_16SC3), out;
+  cv::setRNGSeed(seed);
+  cv::randn(noise, cv::Scalar::all(0), cv::Scalar::all(sigma));
+  cv::add(bgr, noise, out, cv::noArray(), CV_8UC3);
+  return out;
+}
+
+pdt::HaarRequest at(uint64_t frame, const cv::Mat& bgr, const cv::Rect& box, double stamp) {
+  return pdt::makeHaarRequest(frame, bgr, {box}, stamp);
+}
+
+// A robot standing in a room: the same region, the same picture up to camera noise and a
+// box that moved by two pixels. The shipped config scans it once and then gives that
+// scan's detections again; the whole frame at 640 px (as the Haar-only baseline scans it)
+// so that there are detections to give.
+TEST(HaarReuse, AnUnchangedRegionGetsItsLastScansDetectionsWithoutAScan) {
+  pdt_test::PcdFrame f;
+  const std::string path = pdt_test::sharedDataDir() + "/real/five_people.pcd";
+  if (!pdt_test::loadPcdFrame(path, f)) PDT_REQUIRE_SHARED_DATA(path + " not found");
+  pdt::HaarParams p = pdt_test::shippedConfig().detector.haar;
+  ASSERT_GT(p.reuse_max_grey_step, 0.0) << "the shipped config reuses unchanged regions";
+  p.max_region_side = 640;
+  pdt::HaarFallback fallback(p);
+  const cv::Rect box(0, 0, 640, 480), moved(2, 2, 636, 476);
+  fallback.submit(at(1, noisy(f.bgr, 2.0, 1), box, 10.0));
+  const auto first = fallback.poll();
+  ASSERT_TRUE(first.has_value());
+  ASSERT_FALSE(first->detections.empty()) << "the frame should give the cascade hits";
+  fallback.submit(at(2, noisy(f.bgr, 2.0, 2), moved, 10.0 + 1 / 30.0));
+  const auto second = fallback.poll();
+  ASSERT_TRUE(second.has_value());
+  ASSERT_EQ(second->detections.size(), first->detections.size());
+  for (size_t i = 0; i < first->detections.size(); ++i) {
+    EXPECT_EQ(second->detections[i].rect, first->detections[i].rect);
+    EXPECT_EQ(second->detections[i].neighbours, first->detections[i].neighbours);
+  }
+  const pdt::HaarStats st = fallback.stats();
+  EXPECT_EQ(st.regions_run, 1u);
+  EXPECT_EQ(st.regions_reused, 1u);
+  EXPECT_EQ(st.completed, 2u);
+}
+
+// Anything that could change the cascade's answer scans the region again: something new in
+// the picture, a box that moved, a result older than reuse_max_age, a stream that went back.
+TEST(HaarReuse, AChangedPictureBoxOrAnOldScanIsScannedAgain) {
+  pdt_test::PcdFrame f;
+  const std::string path = pdt_test::sharedDataDir() + "/real/five_people.pcd";
+  if (!pdt_test::loadPcdFrame(path, f)) PDT_REQUIRE_SHARED_DATA(path + " not found");
+  const pdt::HaarParams p = pdt_test::shippedConfig().detector.haar;
+  pdt::HaarCascadeDetector d(p);
+  const cv::Rect box(100, 60, 300, 400);
+  const double t0 = 5.0;
+  d.detect(at(1, f.bgr, box, t0));
+  ASSERT_EQ(d.regionsRun(), 1u);
+  // An arm raised: a 24x24 px patch 30 grey levels brighter.
+  cv::Mat arm = f.bgr.clone();
+  arm(cv::Rect(200, 150, 24, 24)) += cv::Scalar::all(30);
+  d.detect(at(2, arm, box, t0 + 0.1));
+  EXPECT_EQ(d.regionsRun(), 2u);
+  d.detect(at(3, arm, box + cv::Point(40, 0), t0 + 0.2));  // the blob moved by 13 %
+  EXPECT_EQ(d.regionsRun(), 3u);
+  d.detect(at(4, arm, box + cv::Point(40, 0), t0 + 0.3));  // unchanged: reused
+  EXPECT_EQ(d.regionsRun(), 3u);
+  EXPECT_EQ(d.regionsReused(), 1u);
+  d.detect(at(5, arm, box + cv::Point(40, 0), t0 + 0.2 + p.reuse_max_age + 0.01));  // too old
+  EXPECT_EQ(d.regionsRun(), 4u);
+  d.detect(at(6, arm, box + cv::Point(40, 0), t0));  // stamps went back: a looped bag
+  EXPECT_EQ(d.regionsRun(), 5u);
+  EXPECT_EQ(d.regionsReused(), 1u);
+}
+
+TEST(HaarReuse, CameraNoiseIsTheSamePictureASmallBrightPatchIsNot) {
+  pdt_test::PcdFrame f;
+  const std::string path = pdt_test::sharedDataDir() + "/real/five_people.pcd";
+  if (!pdt_test::loadPcdFrame(path, f)) PDT_REQUIRE_SHARED_DATA(path + " not found");
+  const double step = pdt_test::shippedConfig().detector.haar.reuse_max_grey_step;
+  const cv::Rect box(100, 60, 300, 400);
+  const auto region = [&](const cv::Mat& bgr) { return at(0, bgr, box, 0.0).regions[0]; };
+  const pdt::HaarRegion before = region(noisy(f.bgr, 3.0, 7));
+  EXPECT_TRUE(pdt::sameRegionPicture(before, region(noisy(f.bgr, 3.0, 8)), step));
+  cv::Mat patch = f.bgr.clone();
+  patch(cv::Rect(250, 250, 16, 16)) += cv::Scalar::all(20);  // a hand, 16 px
+  EXPECT_FALSE(pdt::sameRegionPicture(before, region(patch), step));
 }
 
 }  // namespace

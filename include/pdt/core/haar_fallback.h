@@ -8,9 +8,11 @@
 #include <opencv2/core.hpp>
 #include <opencv2/objdetect.hpp>
 
+#include <atomic>
 #include <condition_variable>
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <mutex>
 #include <optional>
 #include <string>
@@ -35,7 +37,21 @@ struct HaarParams {
   int min_neighbors = 3;         // merged raw hits needed for a detection (default 3)
   int max_region_side = 200;     // px: larger regions are downscaled to this first (default 200)
   int min_size = 24;             // px in the (downscaled) region: smallest window tried
+  // A region whose picture has not changed since the cascade last ran on it gets that run's
+  // detections again instead of a new 20-30 ms run: a robot standing in a room without
+  // people would otherwise run the cascade on the same furniture at the camera's rate.
+  // Unchanged: nearly the same box (kReuseMinOverlap) and no 8x8-pixel block's mean grey
+  // level moved by more than this, in grey levels (0: always run; default 0, shipped 4:
+  // camera noise moves a block mean by well under 1 level, a person's arm by tens).
+  double reuse_max_grey_step = 0.0;
+  // A reused result is at most this old, in stamp time, seconds (default 1.0): the cascade
+  // runs at least this often on every region, so a result reused by mistake lasts 1 s.
+  double reuse_max_age = 1.0;
 };
+
+// The overlap (intersection over the larger box) above which two regions are the same box:
+// a blob's box moves by a pixel or two between frames from depth noise alone.
+constexpr double kReuseMinOverlap = 0.9;
 
 struct HaarDetection {
   cv::Rect rect;       // full-image pixels
@@ -66,6 +82,8 @@ struct HaarStats {
   uint64_t completed = 0;     // cascade runs finished
   uint64_t replaced = 0;      // requests replaced before the worker took them
   uint64_t stale = 0;         // finished results dropped by pollFresh as too old
+  uint64_t regions_run = 0;     // regions the cascade ran on (the shipped cascade only)
+  uint64_t regions_reused = 0;  // regions that got an unchanged region's result instead
   double last_cascade_ms = 0.0;  // worker time of the newest finished run
 };
 
@@ -75,15 +93,33 @@ using HaarDetectFn = std::function<std::vector<HaarDetection>(const HaarRequest&
 HaarRequest makeHaarRequest(uint64_t frame_id, const cv::Mat& bgr,
                             const std::vector<cv::Rect>& regions, double stamp = 0.0);
 
+// True when `now` shows the same picture as `before` (see HaarParams::reuse_max_grey_step).
+bool sameRegionPicture(const HaarRegion& before, const HaarRegion& now, double max_grey_step);
+
 // The cascade itself. Throws std::runtime_error naming the path if it cannot be loaded.
+// detect() keeps the regions of its last calls (HaarParams::reuse_*), so one instance
+// serves one image stream from one thread at a time.
 class HaarCascadeDetector {
  public:
   explicit HaarCascadeDetector(const HaarParams& params);
   std::vector<HaarDetection> detect(const HaarRequest& request);
+  uint64_t regionsRun() const { return regions_run_; }
+  uint64_t regionsReused() const { return regions_reused_; }
 
  private:
+  struct Remembered {
+    HaarRegion region;
+    double stamp = 0.0;  // of the frame the cascade ran on
+    std::vector<HaarDetection> detections;
+  };
+  std::vector<HaarDetection> runCascade(const HaarRegion& region);
+  const Remembered* unchanged(const HaarRegion& region, double stamp) const;
+
   HaarParams params_;
   cv::CascadeClassifier cascade_;
+  std::vector<Remembered> remembered_;
+  std::atomic<uint64_t> regions_run_{0};     // read by stats() from another thread
+  std::atomic<uint64_t> regions_reused_{0};
 };
 
 class HaarFallback {
@@ -112,10 +148,13 @@ class HaarFallback {
   std::string workerPriorityError() const;
 
  private:
+  HaarFallback(const HaarParams& params, std::shared_ptr<HaarCascadeDetector> cascade,
+               HaarDetectFn detect);
   void workerLoop();
   HaarResult run(const HaarRequest& request);
 
   HaarParams params_;
+  std::shared_ptr<HaarCascadeDetector> cascade_;  // null when the detector is injected
   HaarDetectFn detect_;
   mutable std::mutex mutex_;
   std::condition_variable wake_;
