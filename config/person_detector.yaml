@@ -225,6 +225,19 @@ haar_min_background_fraction: 0.5
 # robot's or a mannequin's head-and-shoulders outline fools the cascade and the profile; its
 # head is broader than any person's (default false).
 upper_body_head_breadth: true
+# A HOG hit that only our SVM makes (OpenCV's default model, trained on photographs of real
+# people, stays below hit_threshold) on a blob whose top is in view at a standing adult's
+# head height (at least hog/seated_max_top, 1.45 m, above the floor) needs that head of a
+# head's size too, in depth, atop the window. Our SVM learned people from our renders, where
+# a person is a smooth shaded surface of a person's size, and so is a smooth object without
+# a head: an egg-shaped plant. The head's run of pixels ends at a depth step as region
+# growing draws it (segmentation.yaml robust/edge_k, edge_c), so a wall close behind the head
+# is not part of it; a top with mostly no readings in the 5 cm above it counts as a head
+# (dark hair returns no depth). A lower top is a seated or bending person's, whose head need
+# not be the top, so it is not asked (default false). Chosen on the TRAINING split (14
+# scenarios, one run each, pdt_evaluate frame protocol): TP 6685 -> 6681, FP 72 -> 36; asked
+# of every hit instead of standing-height tops only, bending lost 47 of its 431 TP.
+own_model_head_breadth: true
 # Two detections closer than this on the floor are one person, metres (default 0.35).
 nms_ground_distance: 0.35
 # Measurement noise of the reported ground point (as in tracker.yaml): sigma along the ray

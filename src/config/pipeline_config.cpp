@@ -258,6 +258,7 @@ PersonDetectorParams loadPersonDetectorParams(const ParamReader& r) {
   r.get("haar_min_head_fraction", p.haar_min_head_fraction);
   r.get("haar_min_background_fraction", p.haar_min_background_fraction);
   r.get("upper_body_head_breadth", p.upper_body_head_breadth);
+  r.get("own_model_head_breadth", p.own_model_head_breadth);
   r.get("body_half_depth", p.body_half_depth);
   r.get("unverified_floor_margin", p.unverified_floor_margin);
   HeadShouldersParams& hs = p.head_shoulders;

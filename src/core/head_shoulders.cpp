@@ -189,7 +189,7 @@ std::vector<HeadShouldersPeak> headShouldersPeaks(const cv::Mat& depth,
 }
 
 float headBreadth(const cv::Mat& depth, const CameraIntrinsics& k, const cv::Rect& box, float z,
-                  float band, float head_band) {
+                  float band, float head_band, float max_step) {
   const cv::Rect r = box & cv::Rect(0, 0, depth.cols, depth.rows);
   if (r.area() == 0 || !(z > 0.0f)) return 0.0f;
   const auto body = [&](const float* row, int u) {
@@ -212,8 +212,11 @@ float headBreadth(const cv::Mat& depth, const CameraIntrinsics& k, const cv::Rec
     if (seed < 0) continue;
     if (top < 0) top = v;
     int lo = seed, hi = seed;
-    while (lo > r.x && body(row, lo - 1)) --lo;
-    while (hi < r.x + r.width - 1 && body(row, hi + 1)) ++hi;
+    const auto joined = [&](int a, int b) {
+      return body(row, b) && std::abs(row[b] - row[a]) <= max_step;
+    };
+    while (lo > r.x && joined(lo, lo - 1)) --lo;
+    while (hi < r.x + r.width - 1 && joined(hi, hi + 1)) ++hi;
     widths.push_back(static_cast<float>(hi - lo + 1) * z / k.fx);
   }
   if (widths.empty()) return 0.0f;

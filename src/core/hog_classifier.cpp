@@ -128,14 +128,21 @@ double margin(const std::vector<float>& svm, const std::vector<float>& descripto
 
 }  // namespace
 
-double HogClassifier::scoreOneWindow(const cv::Mat& window, bool seated,
-                                     bool* by_seated) const {
+double HogClassifier::scoreOneWindow(const cv::Mat& window, bool seated, bool* by_seated,
+                                     bool* own_model_only) const {
   std::vector<float> descriptor;
   hogs_.front().compute(window, descriptor);
   double best = -std::numeric_limits<double>::infinity();
-  for (const cv::HOGDescriptor& hog : hogs_) {
-    best = std::max(best, margin(hog.svmDetector, descriptor));
+  // hogs_ holds our model first, then OpenCV's default (kBoth); either alone otherwise.
+  double default_margin = -std::numeric_limits<double>::infinity();
+  for (size_t i = 0; i < hogs_.size(); ++i) {
+    const double m = margin(hogs_[i].svmDetector, descriptor);
+    best = std::max(best, m);
+    const bool is_default = params_.model != HogModel::kFile && i + 1 == hogs_.size();
+    if (is_default) default_margin = m;
   }
+  *own_model_only = params_.model != HogModel::kOpenCvDefault &&
+                    best > params_.hit_threshold && default_margin <= params_.hit_threshold;
   *by_seated = false;
   if (seated && !seated_.empty()) {
     const double s =
@@ -164,12 +171,13 @@ std::optional<HogHit> HogClassifier::classify(const cv::Mat& bgr, const PersonWi
     if (search_px == 0) {
       // One window: its descriptor is computed once and scored by each model's SVM, instead
       // of detect() recomputing gradients and histograms per model (kBoth).
-      bool by_seated = false;
-      const double score = scoreOneWindow(region, seated, &by_seated);
+      bool by_seated = false, own_only = false;
+      const double score = scoreOneWindow(region, seated, &by_seated, &own_only);
       if (!best || score > best->score) {
         HogHit hit;
         hit.score = score;
         hit.seated = by_seated;
+        hit.own_model_only = own_only;
         hit.rect = cv::Rect(cv::Point(static_cast<int>(origin.x),
                                       static_cast<int>(origin.y + params_.top_margin * px)),
                             cv::Size(static_cast<int>(win.width * px),

@@ -104,6 +104,36 @@ bool PersonDetector::headTooBroad(const cv::Mat& depth, const CameraIntrinsics& 
   return breadth > params_.head_shoulders.max_head_width;
 }
 
+bool PersonDetector::ownModelHitHasHead(const cv::Mat& depth, const CameraIntrinsics& k,
+                                        const HogHit& hit, const Blob& b) const {
+  const float z = b.centroid.z();
+  // The head's run ends at a depth edge as region growing draws it (segmentation.yaml
+  // robust/edge_k, edge_c): a person against a wall keeps the wall out of the breadth.
+  const RobustSegmentationParams& rp = params_.segmentation.robust;
+  const float max_step = rp.edge_k * depthSigma(z) + rp.edge_c;
+  if (headBreadth(depth, k, hit.rect, z, params_.haar_silhouette_band,
+                  params_.head_shoulders.head_band, max_step) <=
+      params_.head_shoulders.max_head_width) {
+    return true;
+  }
+  // Dark hair returns no depth: the blob then ends at the forehead or the neck, and what
+  // headBreadth measured is the shoulders. Right above such a top (the 5 cm above it, in the
+  // window's middle fifth) most pixels have no reading; above an object's top, the room
+  // behind it reads.
+  constexpr float kAboveTop = 0.05f;  // m
+  const int rows = std::max(2, static_cast<int>(kAboveTop * k.fy / z));
+  const cv::Rect above(hit.rect.x + hit.rect.width * 2 / 5, b.bbox.y - rows,
+                       std::max(1, hit.rect.width / 5), rows);
+  const cv::Rect r = above & cv::Rect(0, 0, depth.cols, depth.rows);
+  if (r.area() == 0) return false;
+  int missing = 0;
+  for (int v = r.y; v < r.br().y; ++v) {
+    const float* row = depth.ptr<float>(v);
+    for (int u = r.x; u < r.br().x; ++u) missing += !(row[u] > 0.0f);  // NaN counts too
+  }
+  return 2 * missing >= r.area();
+}
+
 bool PersonDetector::sideCutBody(const cv::Mat& depth, const RejectedBlob& r) const {
   if (r.reason != BlobRejection::kTooNarrow) return false;
   // The image's side cuts the body: its measured width is a lower bound, so only the width
@@ -334,6 +364,10 @@ HogHit PersonDetector::classifyBlob(const cv::Mat& bgr, const cv::Mat& depth,
   // The seated model scores blobs of a seated height, where robots and lamps with a head on
   // top stand too: its hits need a head of a person's size, as the upper-body layers do.
   if (hit.person && hit.seated && headTooBroad(depth, k, hit.rect, b.centroid.z())) {
+    hit.person = false;
+  }
+  if (hit.person && hit.own_model_only && params_.own_model_head_breadth && !top_cut &&
+      b.top_height >= params_.hog.seated_max_top && !ownModelHitHasHead(depth, k, hit, b)) {
     hit.person = false;
   }
   return hit;

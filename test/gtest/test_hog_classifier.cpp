@@ -35,6 +35,24 @@ pdt::PersonWindow windowOnPclFloor(const Eigen::Vector3f& c, float height) {
   return {k.fx * c.x() / c.z() + k.cx, v(head), v(ground)};
 }
 
+// Our model and OpenCV's default, each as its own cv::HOGDescriptor.
+struct TwoModels {
+  cv::HOGDescriptor ours, inria;
+  explicit TwoModels(const std::string& model_path) {
+    pdt::loadHogModel(model_path, ours);
+    inria.setSVMDetector(cv::HOGDescriptor::getDefaultPeopleDetector());
+  }
+};
+
+// A model's margin on a crop of exactly one window, as cv::HOGDescriptor::detect scores it.
+double detectMargin(const cv::HOGDescriptor& hog, const cv::Mat& crop) {
+  std::vector<cv::Point> loc;
+  std::vector<double> weights;
+  hog.detect(crop, loc, weights, -1e9, cv::Size(8, 8), cv::Size(0, 0));
+  EXPECT_EQ(weights.size(), 1u);
+  return weights.empty() ? -1e9 : weights[0];
+}
+
 TEST(HogWindow, BodySpansTheWindowsBodyRows) {
   // A white "body" from row 100 to 340 (240 px) centred on column 320.
   cv::Mat img(480, 640, CV_8UC3, cv::Scalar(0, 0, 0));
@@ -134,9 +152,7 @@ TEST_F(RealFrame, OneWindowScoreEqualsOpenCvDetect) {
   p.scales = {1.0f};
   p.stop_at_first_hit = false;
   const pdt::HogClassifier both(p);
-  cv::HOGDescriptor ours, inria;
-  pdt::loadHogModel(p.model_path, ours);
-  inria.setSVMDetector(cv::HOGDescriptor::getDefaultPeopleDetector());
+  const TwoModels models(p.model_path);
   cv::Mat noise(480, 640, CV_8UC3);
   cv::RNG rng(3);
   rng.fill(noise, cv::RNG::NORMAL, cv::Scalar::all(128), cv::Scalar::all(40));
@@ -149,14 +165,8 @@ TEST_F(RealFrame, OneWindowScoreEqualsOpenCvDetect) {
       const cv::Mat crop = pdt::extractWindowRegion(*img, w, 1.0f, {64, 128}, p.top_margin,
                                                     p.body_height, 0);
       ASSERT_FALSE(crop.empty());
-      double expected = -1e9;
-      for (const cv::HOGDescriptor* hog : {&ours, &inria}) {
-        std::vector<cv::Point> loc;
-        std::vector<double> weights;
-        hog->detect(crop, loc, weights, -1e9, cv::Size(8, 8), cv::Size(0, 0));
-        ASSERT_EQ(weights.size(), 1u);
-        expected = std::max(expected, weights[0]);
-      }
+      const double expected =
+          std::max(detectMargin(models.ours, crop), detectMargin(models.inria, crop));
       const auto hit = both.classify(*img, w);
       ASSERT_TRUE(hit.has_value());
       EXPECT_NEAR(hit->score, expected, 1e-4);
@@ -164,6 +174,47 @@ TEST_F(RealFrame, OneWindowScoreEqualsOpenCvDetect) {
     }
   }
   EXPECT_EQ(compared, 6);
+}
+
+// own_model_only: our SVM passed hit_threshold and OpenCV's default model did not, on the
+// one window scored (the shipped kBoth pairing and threshold), checked against each model's
+// own cv::HOGDescriptor::detect margin on windows across the real frame's people and room.
+TEST_F(RealFrame, OwnModelOnlyMeansOursPassedAndTheDefaultDidNot) {
+  pdt::HogParams p = pdt_test::shippedConfig().detector.hog;
+  ASSERT_EQ(p.model, pdt::HogModel::kBoth) << "the shipped config pairs both models";
+  p.seated_model_path.clear();
+  p.scales = {1.0f};
+  p.stop_at_first_hit = false;
+  const pdt::HogClassifier both(p);
+  const TwoModels models(p.model_path);
+  int own_only = 0, other = 0;
+  for (int n = 0; n < 25 * 4 * 2; ++n) {
+    const float x = -1.2f + 0.1f * static_cast<float>(n % 25);
+    const float z = 2.0f + 0.4f * static_cast<float>(n / 25 % 4);
+    const float height = n < 100 ? 1.75f : 1.45f;
+    const pdt::PersonWindow w = windowOnPclFloor({x, 0.20f, z}, height);
+    const cv::Mat crop = pdt::extractWindowRegion(frame_.bgr, w, 1.0f, {64, 128}, p.top_margin,
+                                                  p.body_height, 0);
+    ASSERT_FALSE(crop.empty());
+    const double margin[2] = {detectMargin(models.ours, crop), detectMargin(models.inria, crop)};
+    const bool expected = margin[0] > p.hit_threshold && margin[1] <= p.hit_threshold;
+    const auto hit = both.classify(frame_.bgr, w);
+    ASSERT_TRUE(hit.has_value());
+    EXPECT_EQ(hit->own_model_only, expected)
+        << "x=" << x << " z=" << z << " ours " << margin[0] << " default " << margin[1];
+    ++(expected ? own_only : other);
+  }
+  std::printf("windows our SVM alone passes: %d, others: %d\n", own_only, other);
+  EXPECT_GT(own_only, 0) << "no window tells the flag apart from a plain hit";
+  EXPECT_GT(other, 0);
+  // The default model alone never sets it.
+  pdt::HogParams inria_p = p;
+  inria_p.model = pdt::HogModel::kOpenCvDefault;
+  const pdt::HogClassifier inria_only(inria_p);
+  for (float x = -1.2f; x <= 1.2f; x += 0.3f) {
+    EXPECT_FALSE(inria_only.classify(frame_.bgr, windowOnPclFloor({x, 0.2f, 2.4f}, 1.75f))
+                     ->own_model_only);
+  }
 }
 
 // other_scales_min_score: below it at the first scale, the other scales are not tried (the
@@ -223,11 +274,8 @@ TEST_F(RealFrame, SeatedModelScoresOnlySeatedBlobsOnItsOwnThreshold) {
       EXPECT_FALSE(standing->seated);
       const cv::Mat crop = pdt::extractWindowRegion(*img, w, 1.0f, {64, 128}, p.top_margin,
                                                     p.body_height, 0);
-      std::vector<cv::Point> loc;
-      std::vector<double> weights;
-      seated.detect(crop, loc, weights, -1e9, cv::Size(8, 8), cv::Size(0, 0));
-      ASSERT_EQ(weights.size(), 1u);
-      const double shifted = weights[0] - p.seated_hit_threshold + p.hit_threshold;
+      const double shifted =
+          detectMargin(seated, crop) - p.seated_hit_threshold + p.hit_threshold;
       const auto sitting = with_seated.classify(*img, w, true);
       EXPECT_NEAR(sitting->score, std::max(base->score, shifted), 1e-4);
       EXPECT_EQ(sitting->seated, shifted > base->score && base->score <= p.hit_threshold);

@@ -401,8 +401,19 @@ TEST(HeadBreadth, AHeadIsMeasuredAtItsWidestARobotsHeadIsTooWide) {
   EXPECT_EQ(pdt::headBreadth(cv::Mat(480, 640, CV_32F, cv::Scalar(6.0f)), k, box, 2.3f, band,
                              head_band),
             0.0f);
+  // A wall 0.2 m behind the head is within `band`: measured as one run with it, unless the
+  // run ends at the depth step (max_step, as own_model_head_breadth passes it). The box
+  // starts at the head's top, as a HOG window on a blob does.
+  auto [walled, wall_box] = upperBodyScene(0.16f);
+  cv::Mat wall = walled(wall_box);
+  wall.setTo(2.5f, wall == 6.0f);
+  wall_box.y = 150;
+  EXPECT_GT(pdt::headBreadth(walled, k, wall_box, 2.3f, band, head_band), 0.5f);
+  EXPECT_NEAR(pdt::headBreadth(walled, k, wall_box, 2.3f, band, head_band, 0.05f), 0.16f, 0.01f);
   // The shipped configuration applies it with head_shoulders' anthropometric limit.
   EXPECT_TRUE(p.upper_body_head_breadth);
+  // ... and to what our SVM alone calls a standing person (test_own_model_head.py).
+  EXPECT_TRUE(p.own_model_head_breadth);
   EXPECT_LT(0.20f, p.head_shoulders.max_head_width);
   EXPECT_GT(0.35f, p.head_shoulders.max_head_width);
 }

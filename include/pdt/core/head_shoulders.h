@@ -95,8 +95,10 @@ std::vector<HeadShouldersPeak> headShouldersPeaks(const cv::Mat& depth,
 // down from the first row with a body pixel (within `band` of `z`) in the box's middle fifth
 // of columns, over `head_band` metres, the run of body pixels through the head in each row;
 // the 90th percentile of the rows' widths (breadth is a head's widest extent, as
-// anthropometry measures it). 0 when the middle columns hold no body pixel.
+// anthropometry measures it). 0 when the middle columns hold no body pixel. With a finite
+// `max_step` (m) the run also ends where two neighbouring pixels differ in depth by more:
+// a wall a hand's breadth behind the head is within `band` but not part of the head.
 float headBreadth(const cv::Mat& depth, const CameraIntrinsics& k, const cv::Rect& box, float z,
-                  float band, float head_band);
+                  float band, float head_band, float max_step = HUGE_VALF);
 
 }  // namespace pdt

@@ -65,6 +65,9 @@ struct HogHit {
   cv::Rect rect;       // the best window's body region, full-image pixels
   bool person = false; // score > hit_threshold
   bool seated = false;  // the seated model gave the score, and no person model passed
+  // Our SVM (kFile, kBoth) passed hit_threshold and OpenCV's default model (trained on
+  // photographs of real people) did not; one window scored (search_strides 0) only.
+  bool own_model_only = false;
 };
 
 // The window extracted for a PersonWindow at `scale`, with `search_px` extra window
@@ -92,7 +95,8 @@ class HogClassifier {
  private:
   // The best SVM margin over the models for a crop of exactly one window; the seated
   // model's margin is shifted so that its own threshold lands on hit_threshold.
-  double scoreOneWindow(const cv::Mat& window, bool seated, bool* by_seated) const;
+  double scoreOneWindow(const cv::Mat& window, bool seated, bool* by_seated,
+                        bool* own_model_only) const;
 
   HogParams params_;
   std::vector<cv::HOGDescriptor> hogs_;  // same window size; all scored on one crop

@@ -92,6 +92,17 @@ struct PersonDetectorParams {
   // head-and-shoulders outline that the cascade and the profile accept, with a head wider
   // than any person's (default false).
   bool upper_body_head_breadth = false;
+  // A HOG hit that only our SVM makes (HogHit::own_model_only: OpenCV's default model,
+  // trained on photographs of real people, does not pass) on a blob whose top is in view at a
+  // standing adult's head height (at least hog.seated_max_top above the floor) also needs a
+  // head of a head's size atop the window (headBreadth at most head_shoulders.max_head_width).
+  // Our SVM learned people from our renders, where a person is a smooth shaded surface of a
+  // person's size; so is a smooth object without a head. A lower top is a seated or bending
+  // person's, whose head need not be the top. The head's run ends at a depth step as region
+  // growing draws it (segmentation.robust edge_k, edge_c: a wall behind the head is not
+  // part of it), and dark hair returns no depth, so a top with mostly no readings right
+  // above it counts as a head (default false).
+  bool own_model_head_breadth = false;
   // Non-maximum suppression: two detections closer than this on the floor are one person.
   float nms_ground_distance = 0.35f;  // m (default 0.35)
   MeasurementNoise noise;             // R of the reported ground point (sensor_model.h)
@@ -197,6 +208,10 @@ class PersonDetector {
   // than a person's.
   bool headTooBroad(const cv::Mat& depth, const CameraIntrinsics& k, const cv::Rect& upper_body,
                     float z) const;
+  // own_model_head_breadth: a head of a head's size atop `hit`'s window on blob `b`, or a
+  // blob top bounded by missing depth (dark hair) rather than by the room behind.
+  bool ownModelHitHasHead(const cv::Mat& depth, const CameraIntrinsics& k, const HogHit& hit,
+                          const Blob& b) const;
   // Regions the fallback looks at: accepted blobs HOG turned down, then rejected blobs that
   // may hide a person, nearest first, within haar_max_depth, at most haar_max_regions.
   std::vector<cv::Rect> haarRegions(const PersonDetectionResult& res) const;
