@@ -84,8 +84,6 @@
       <rosparam command="load" file="$(find pdt)/config/camera.yaml"/>
       <rosparam command="load" file="$(find pdt)/config/depth_metric.yaml"/>
       <rosparam command="load" file="$(find pdt)/config/person_detector.yaml"/>
-      <!-- its depth edges are the segmentation's (own_model_head_breadth) -->
-      <rosparam command="load" file="$(find pdt)/config/segmentation.yaml" ns="segmentation"/>
       <param name="depth_is_metric" value="true"/>
       <remap from="rgb" to="$(arg rgb_input)"/>
       <remap from="depth" to="depth_metric"/>

@@ -62,10 +62,6 @@ class DetectorNodelet : public nodelet::Nodelet {
     PersonDetectorParams params;
     try {
       params = loadPersonDetectorParams(NodeHandleParams(pnh));
-      // segmentation.yaml, loaded under segmentation/ by the launch file: the detector's
-      // depth edges (own_model_head_breadth) are the ones region growing draws.
-      params.segmentation =
-          loadSegmentationParams(NodeHandleParams(ros::NodeHandle(pnh, "segmentation")));
       resolveModelPath(params.hog.model_path);
       resolveModelPath(params.hog.seated_model_path);
       detector_ = std::make_unique<PersonDetector>(params);
