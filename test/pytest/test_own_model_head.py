@@ -1,10 +1,11 @@
 """person_detector.yaml own_model_head_breadth, on the SYNTHETIC evaluation frames where it
 matters: in distractors_only (no person in 600 frames) our SVM alone called an egg-shaped
 plant a person at frame 262 (margin 0.67, OpenCV's default model below hit_threshold; the
-plant's top, 1.51 m high, is 0.45-0.6 m broad). With the shipped config that hit needs a
-head of a head's size and is gone; with the key off it is back, so the rule is what removes
-it. The frames are rendered in order from frame 0, as pdt_generate writes them, so they are
-the bag's frames. Needs the built workspace (scripts/test.sh builds it first)."""
+plant's top is 1.51 m high, and its top 0.20 m is 0.57-0.61 m wide, as the README says).
+With the shipped config that hit needs a head of a head's size and is gone; with the key off
+it is back, so the rule is what removes it. The frames are rendered in order from frame 0,
+as pdt_generate writes them, so they are the bag's frames. Needs the built workspace
+(scripts/test.sh builds it first)."""
 
 import os
 import shutil
