@@ -13,6 +13,8 @@ namespace pdt {
 namespace {
 
 constexpr float kDegToRad = 3.14159265f / 180.0f;
+// Up to this many wall pieces in one plane's box are masked by one comparison each.
+constexpr size_t kWallPiecesByCompare = 6;
 
 // Orients the plane so that the camera (origin) is on its positive side.
 FloorPlane orientTowardsCamera(const Eigen::Vector3f& n, const Eigen::Vector3f& p0) {
@@ -192,7 +194,8 @@ void markPlaneBand(const RowBands& rb, int cols, const FloorPlane& pl, uchar* ou
 // depth can share a plane's inlier band, but only as scattered strips.
 int markWallPieces(const cv::Mat& points, const cv::Mat& inliers, const cv::Rect& roi,
                    const FloorPlane& pl, const Eigen::Vector3f& up, float pixel_area,
-                   const WallParams& params, cv::Mat& components, cv::Mat& wall_mask) {
+                   const WallParams& params, cv::Mat& components, cv::Mat& piece,
+                   cv::Mat& wall_mask) {
   // A view into the reused full-size buffer: connectedComponents' create() keeps it.
   components.create(points.size(), CV_32SC1);
   cv::Mat cc = components(roi);
@@ -222,20 +225,32 @@ int markWallPieces(const cv::Mat& points, const cv::Mat& inliers, const cv::Rect
                    hi_v[k] - lo_v[k] >= params.min_height;
     }
   }
-  // 255 per wall piece, 0 for the rest and for label 0: the mask pass then has no branches.
-  std::vector<uchar> wall_of(n, 0);
-  for (int k = 1; k < n; ++k) wall_of[k] = is_wall[k] ? 255 : 0;
-  int total = 0;
-  for (int r = roi.y; r < roi.br().y; ++r) {
-    const int* l = cc.ptr<int>(r - roi.y);
-    uchar* o = wall_mask.ptr<uchar>(r) + roi.x;
-    for (int c = 0; c < roi.width; ++c) {
-      const uchar w = wall_of[l[c]];
-      total += (w & ~o[c]) != 0;
-      o[c] |= w;
+  std::vector<int> walls;
+  for (int k = 1; k < n; ++k) {
+    if (is_wall[k]) walls.push_back(k);
+  }
+  cv::Mat out = wall_mask(roi);
+  const int before = cv::countNonZero(out);
+  if (walls.size() <= kWallPiecesByCompare) {
+    // A plane has one or a few wall pieces: a vectorised label comparison per piece costs
+    // less than a table lookup per pixel.
+    piece.create(points.size(), CV_8UC1);  // a view of the reused buffer, as `components`
+    cv::Mat in_piece = piece(roi);
+    for (const int k : walls) {
+      cv::compare(cc, k, in_piece, cv::CMP_EQ);
+      out |= in_piece;
+    }
+  } else {
+    // 255 per wall piece, 0 for the rest and for label 0: the pass has no branches.
+    std::vector<uchar> wall_of(n, 0);
+    for (const int k : walls) wall_of[k] = 255;
+    for (int r = 0; r < roi.height; ++r) {
+      const int* l = cc.ptr<int>(r);
+      uchar* o = out.ptr<uchar>(r);
+      for (int c = 0; c < roi.width; ++c) o[c] |= wall_of[l[c]];
     }
   }
-  return total;
+  return cv::countNonZero(out) - before;  // the mask only gains pixels
 }
 
 }  // namespace
@@ -302,7 +317,7 @@ int findWalls(const cv::Mat& points, const cv::Mat& candidates, const Eigen::Vec
     if (r1[i] < 0) continue;
     const cv::Rect box(c0[i], r0[i], c1[i] - c0[i] + 1, r1[i] - r0[i] + 1);
     total += markWallPieces(points, inliers[i], box, planes[i], up, pixel_area, params,
-                            scratch.components, wall_mask);
+                            scratch.components, scratch.piece, wall_mask);
   }
   return total;
 }

@@ -82,19 +82,29 @@ void segmentRobust(const SegmentationParams& params, SegmentationResult& out) {
   cv::Mat& keep = out.scratch.keep;
   keep.create(pts.size(), CV_8UC1);  // every pixel is written
   out.floor_pixels = 0;
+  const bool has_floor = out.floor.valid();
+  const Eigen::Vector3f n = out.floor.plane.normal;
+  const float offset = out.floor.plane.offset;
+  int floor_pixels = 0;
+  // Locals, as the byte stores to `keep` could otherwise alias them and the loop could not
+  // be vectorised.
+  const int cols = pts.cols;
+  const float max_depth = rp.max_depth, margin = rp.floor_margin, sigmas = rp.floor_sigmas;
   for (int r = 0; r < pts.rows; ++r) {
-    const cv::Vec3f* row = pts.ptr<cv::Vec3f>(r);
+    const float* p = pts.ptr<float>(r);
     uchar* k = keep.ptr<uchar>(r);
-    for (int c = 0; c < pts.cols; ++c) {
-      const Eigen::Vector3f p(row[c][0], row[c][1], row[c][2]);
-      k[c] = p.z() > 0.0f && p.z() < rp.max_depth;
-      if (k[c] && out.floor.valid() &&
-          out.floor.plane.height(p) < rp.floor_margin + rp.floor_sigmas * depthSigma(p.z())) {
-        k[c] = 0;
-        ++out.floor_pixels;
-      }
+    // Without branches, so that the compiler vectorises it; the height is FloorPlane::height
+    // with Eigen's order of the dot product (x + (y + z)), so the cut is the same.
+    for (int c = 0; c < cols; ++c) {
+      const float x = p[3 * c], y = p[3 * c + 1], z = p[3 * c + 2];
+      const int in_range = (z > 0.0f) & (z < max_depth);
+      const float h = n.x() * x + (n.y() * y + n.z() * z) + offset;
+      const int on_floor = in_range & has_floor & (h < margin + sigmas * depthSigma(z));
+      floor_pixels += on_floor;
+      k[c] = static_cast<uchar>(in_range & ~on_floor);
     }
   }
+  out.floor_pixels = floor_pixels;
   const Eigen::Vector3f up = out.floor.valid() ? out.floor.plane.normal
                                                : Eigen::Vector3f(0.0f, -1.0f, 0.0f);
   const float s = static_cast<float>(out.downsample);
@@ -103,7 +113,7 @@ void segmentRobust(const SegmentationParams& params, SegmentationResult& out) {
                               rp.walls, wall, out.scratch.walls);
   keep.setTo(0, wall);
 
-  const int rows = pts.rows, cols = pts.cols;
+  const int rows = pts.rows;
   std::vector<int>& parent = out.scratch.union_find;
   parent.resize(static_cast<size_t>(rows) * cols);
   std::iota(parent.begin(), parent.end(), 0);
@@ -135,11 +145,13 @@ void segmentRobust(const SegmentationParams& params, SegmentationResult& out) {
     for (int c = 0; c < cols; ++c) {
       if (!k[c]) continue;
       const int i = r * cols + c;
+      // Pixel i is still a set of its own here (earlier pixels only join smaller indices),
+      // so joining it to the left is unite(i, left) without the find for i.
       if (c > 0 && k[c - 1]) {
-        if (close(row[c][2], row[c - 1][2])) unite(parent, i, i - 1);
+        if (close(row[c][2], row[c - 1][2])) parent[i] = findRoot(parent, i - 1);
       } else if (gap > 0) {
         const int cl = bridgeLeft(r, c);
-        if (cl >= 0 && close(row[c][2], row[cl][2])) unite(parent, i, r * cols + cl);
+        if (cl >= 0 && close(row[c][2], row[cl][2])) parent[i] = findRoot(parent, r * cols + cl);
       }
       if (above && ka[c]) {
         if (close(row[c][2], above[c][2])) unite(parent, i, i - cols);
@@ -155,8 +167,9 @@ void segmentRobust(const SegmentationParams& params, SegmentationResult& out) {
   out.labels.create(pts.size(), CV_32SC1);  // continuous: pixel i is labels[i]
   int* labels = out.labels.ptr<int>(0);
   // Roots are the smallest index of their set, so a region's root is its first pixel in
-  // scan order: numbering the roots as they come numbers the regions 1..n in root order,
-  // and every later pixel takes its root's number.
+  // scan order: numbering the roots as they come numbers the regions 1..n in root order.
+  // Every pixel's parent is in its set and never after it (unite and findRoot only point to
+  // smaller indices), so it is numbered already: a pixel takes its parent's number.
   int regions = 0;
   for (int r = 0; r < rows; ++r) {
     const uchar* k = keep.ptr<uchar>(r);
@@ -166,8 +179,8 @@ void segmentRobust(const SegmentationParams& params, SegmentationResult& out) {
         labels[i] = 0;
         continue;
       }
-      const int root = findRoot(parent, i);
-      labels[i] = root == i ? ++regions : labels[root];
+      const int up = parent[i];
+      labels[i] = up == i ? ++regions : labels[up];
     }
   }
   out.num_regions = compactLabels(out.labels, regions, params.min_region_pixels);

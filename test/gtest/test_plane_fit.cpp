@@ -1,5 +1,6 @@
 // The plane fits' shortcuts give what the plain computation gives: RANSAC's early-stopping
-// score, findWalls with reused buffers, and the robust mode's region numbering.
+// score, findWalls with reused buffers and with walls in many pieces, and the robust mode's
+// region numbering.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -104,6 +105,41 @@ TEST(FindWalls, ReusedScratchGivesAFreshCallsMask) {
     EXPECT_GT(n_fresh, 1000) << "wall at " << wall << " m";
     EXPECT_EQ(n_reused, n_fresh);
     EXPECT_EQ(cv::countNonZero(fresh != reused), 0);
+  }
+}
+
+// A wall cut by gaps in the candidates into a few pieces or into many: both ways of masking
+// the pieces (one comparison per piece, a lookup table for many) mask the same wall, and the
+// count returned is the mask's.
+TEST(FindWalls, AWallInFewOrManyPiecesIsMaskedWhole) {
+  const pdt::SegmentationParams shipped = pdt_test::shippedConfig().detector.segmentation;
+  const pdt::WallParams& params = shipped.robust.walls;
+  const float pixel_area = 4.0f / (kK.fx * kK.fy);
+  const Eigen::Vector3f up(0.0f, -1.0f, 0.0f);
+  pdt::SegmentationResult seg;
+  pdt::segmentDepth(corridor(4.0f, 2.5f), kK, shipped, std::nullopt, seg);
+  // The end wall: pixels at its depth, between the corridor's side walls.
+  cv::Mat on_wall(seg.points.size(), CV_8UC1, cv::Scalar(0));
+  for (int r = 0; r < seg.points.rows; ++r) {
+    for (int c = 0; c < seg.points.cols; ++c) {
+      const cv::Vec3f p = seg.points.at<cv::Vec3f>(r, c);
+      on_wall.at<uchar>(r, c) = std::abs(p[2] - 4.0f) < 0.05f && std::abs(p[0]) < 1.5f;
+    }
+  }
+  ASSERT_GT(cv::countNonZero(on_wall), 5000);
+  for (const int pieces : {1, 3, 12}) {
+    cv::Mat candidates(seg.points.size(), CV_8UC1, cv::Scalar(1));
+    const int period = seg.points.cols / pieces;
+    for (int c = period; c < seg.points.cols && pieces > 1; c += period) {
+      candidates.colRange(c - 1, c + 1).setTo(0);  // a 2-pixel gap between pieces
+    }
+    cv::Mat mask;
+    const int n = pdt::findWalls(seg.points, candidates, up, pixel_area, params, mask);
+    EXPECT_EQ(n, cv::countNonZero(mask)) << pieces << " pieces";
+    EXPECT_EQ(cv::countNonZero(mask & (candidates == 0)), 0) << pieces << " pieces";
+    const int covered = cv::countNonZero(mask & on_wall & (candidates != 0));
+    EXPECT_GT(covered, 0.95 * cv::countNonZero(on_wall & (candidates != 0)))
+        << pieces << " pieces";
   }
 }
 

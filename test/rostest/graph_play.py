@@ -44,5 +44,8 @@ def play_into_graph(bag: str, rate: float, timeout: float = 60.0) -> None:
     to finish the last frames."""
     wait_for_graph(timeout)
     time.sleep(2.0)  # subscriptions settle before the first message
-    subprocess.run(["rosbag", "play", "-q", "-r", str(rate), bag], check=True)
+    # --delay: rosbag play advertises each topic and publishes at once, before the graph's
+    # subscribers have connected to it, so the first messages of some topics but not of
+    # others could be lost, and the graph would start on another frame from run to run.
+    subprocess.run(["rosbag", "play", "-q", "--delay", "0.5", "-r", str(rate), bag], check=True)
     time.sleep(3.0)

@@ -123,6 +123,7 @@ int findWalls(const cv::Mat& points, const cv::Mat& candidates, const Eigen::Vec
 struct WallScratch {
   std::vector<cv::Mat> inliers;  // one inlier mask per plane
   cv::Mat components;            // connected-component labels
+  cv::Mat piece;                 // one wall piece's mask
 };
 
 // As above, with `scratch` reused between calls; the result is the same.

@@ -1,0 +1,100 @@
+#!/usr/bin/env python3
+"""Instructions per frame inside the detector, counted by valgrind's callgrind: the same count
+on every run, where this machine's ms per frame move by up to 50 % between runs of one
+binary (a shared virtual machine), so a change of a few per cent shows only here.
+
+    python scripts/bench_instructions.py BAG [--max-frames 60] [--reference-exe PATH]
+
+BAG goes through pdt_offline (shipped config); only PersonDetector::detect is counted, not
+the bag's decoding. With --reference-exe (a pdt_offline built from another commit, e.g. in a
+git worktree), that binary runs on the same frames beside this one, with its own libraries.
+Prints instructions per frame for detect and its stages (inclusive), and the change.
+Needs valgrind (`apt-get install valgrind`); about 4 s of wall time per frame.
+"""
+
+import argparse
+import os
+import re
+import shutil
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+EXE = ROOT / ".ws" / "devel" / "lib" / "pdt" / "pdt_offline"
+# (label, demangled-name prefix): inclusive counts of these functions
+STAGES = [
+    ("detect", "pdt::PersonDetector::detect("),
+    ("segmentation", "pdt::segmentDepth(cv::Mat const&, pdt::CameraIntrinsics const&, "
+                     "pdt::SegmentationParams const&, std::optional<Eigen::Transform<float, 3, "
+                     "1, 0> > const&, pdt::FloorTracker&"),
+    ("  walls", "pdt::findWalls(cv::Mat const&, cv::Mat const&, Eigen::Matrix<float, 3, 1, 0, "
+                "3, 1> const&, float, pdt::WallParams const&, cv::Mat&, pdt::WallScratch&)"),
+    ("blob filter", "pdt::filterBlobs(pdt::SegmentationResult&, pdt::BlobFilterParams const&)"),
+    ("classify", "pdt::PersonDetector::classify("),
+    ("  HOG", "pdt::HogClassifier::classify("),
+    ("  Haar (off the graph's critical path)", "pdt::PersonDetector::haarLayer("),
+]
+
+
+def count(exe: Path, bag: str, max_frames: int, workdir: Path) -> tuple[dict, int]:
+    """Inclusive instructions per stage, and the frames processed."""
+    out = workdir / "callgrind.out"
+    env = dict(os.environ)
+    if exe.resolve() != EXE.resolve():  # its own libraries first (RUNPATH loses to the env)
+        env["LD_LIBRARY_PATH"] = f"{exe.parent.parent}:{env.get('LD_LIBRARY_PATH', '')}"
+    run = workdir / "run"
+    subprocess.run(["valgrind", "--tool=callgrind", f"--callgrind-out-file={out}",
+                    "--toggle-collect=pdt::PersonDetector::detect(*", str(exe), bag,
+                    "--out", str(run), "--quiet", "--max-frames", str(max_frames)],
+                   env=env, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    text = subprocess.run(["callgrind_annotate", "--inclusive=yes", "--threshold=100", str(out)],
+                          capture_output=True, text=True, check=True).stdout
+    frames = sum(1 for _ in open(run / "timings.csv")) - 1
+    found = {}
+    for line in text.splitlines():
+        m = re.match(r"\s*([\d,]+) \([^)]*\)\s+\S*?:(.*)", line)
+        if not m:
+            continue
+        for label, prefix in STAGES:
+            if label not in found and m.group(2).startswith(prefix):
+                found[label] = int(m.group(1).replace(",", ""))
+    return found, frames
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("bag")
+    ap.add_argument("--max-frames", type=int, default=60)
+    ap.add_argument("--reference-exe", type=Path, help="a pdt_offline from another commit")
+    a = ap.parse_args(argv)
+    if not shutil.which("valgrind"):
+        print("valgrind is not installed: apt-get install valgrind", file=sys.stderr)
+        return 2
+    runs = [("this build", EXE)]
+    if a.reference_exe:
+        runs.insert(0, ("reference", a.reference_exe))
+    results = {}
+    for name, exe in runs:
+        with tempfile.TemporaryDirectory(prefix="pdt_instr_") as tmp:
+            print(f"{name}: {exe} on {a.bag} ...", flush=True)
+            per_stage, frames = count(exe, a.bag, a.max_frames, Path(tmp))
+        results[name] = {k: v / max(frames, 1) for k, v in per_stage.items()}
+        print(f"  {frames} frames")
+    print(f"\nmillion instructions per frame (callgrind, inclusive), {a.bag}")
+    names = [n for n, _ in runs]
+    print("| stage | " + " | ".join(names) + (" | change |" if len(names) == 2 else " |"))
+    print("|---" * (len(names) + 1 + (len(names) == 2)) + "|")
+    for label, _ in STAGES:
+        vals = [results[n].get(label) for n in names]
+        cells = [f"{v / 1e6:.2f}" if v is not None else "-" for v in vals]
+        change = ""
+        if len(vals) == 2 and all(v for v in vals):
+            change = f" {100.0 * (vals[1] / vals[0] - 1.0):+.1f} % |"
+        print(f"| {label} | " + " | ".join(cells) + " |" + change)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
