@@ -98,23 +98,37 @@ std::vector<Blob> extractBlobs(const SegmentationResult& seg, const std::vector<
   const BlobAxes ax = blobAxes(seg.floor);
   const int s = seg.downsample;
   const double px_area = static_cast<double>(s) * s / (seg.intrinsics.fx * seg.intrinsics.fy);
+  const int cols = seg.labels.cols;
   for (int r = 0; r < seg.labels.rows; ++r) {
     const int* l = seg.labels.ptr<int>(r);
     const cv::Vec3f* row = seg.points.ptr<cv::Vec3f>(r);
-    for (int c = 0; c < seg.labels.cols; ++c) {
-      if (l[c] <= 0 || l[c] > n || !wanted[l[c]]) continue;
-      Accumulator& a = acc[l[c]];
-      const Eigen::Vector3f p(row[c][0], row[c][1], row[c][2]);
+    // By runs of one label along the row: the box grows once per run, and the sums are
+    // kept in locals over the run (added in the same order as pixel by pixel).
+    for (int c = 0, end = 0; c < cols; c = end) {
+      const int k = l[c];
+      for (end = c + 1; end < cols && l[end] == k;) ++end;
+      if (k <= 0 || k > n || !wanted[k]) continue;
+      Accumulator& a = acc[k];
       a.umin = std::min(a.umin, c);
-      a.umax = std::max(a.umax, c);
+      a.umax = std::max(a.umax, end - 1);
       a.vmin = std::min(a.vmin, r);
       a.vmax = std::max(a.vmax, r);
-      a.sum += p.cast<double>();
-      a.area += px_area * p.z() * p.z();
-      a.zmin = std::min(a.zmin, p.z());
-      a.zmax = std::max(a.zmax, p.z());
-      a.up.push_back(ax.up.dot(p) + ax.offset);
-      a.across.push_back(ax.across.dot(p));
+      Eigen::Vector3d sum = a.sum;
+      double area = a.area;
+      float zmin = a.zmin, zmax = a.zmax;
+      for (int j = c; j < end; ++j) {
+        const Eigen::Vector3f p(row[j][0], row[j][1], row[j][2]);
+        sum += p.cast<double>();
+        area += px_area * p.z() * p.z();
+        zmin = std::min(zmin, p.z());
+        zmax = std::max(zmax, p.z());
+        a.up.push_back(ax.up.dot(p) + ax.offset);
+        a.across.push_back(ax.across.dot(p));
+      }
+      a.sum = sum;
+      a.area = area;
+      a.zmin = zmin;
+      a.zmax = zmax;
     }
   }
   std::vector<Blob> blobs;

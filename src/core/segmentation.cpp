@@ -46,18 +46,26 @@ void buildPoints(const cv::Mat& depth, const CameraIntrinsics& K, int s, cv::Mat
   // x / z per column, once per image instead of a division per pixel (same value).
   std::vector<float> x_per_z(static_cast<size_t>(points.cols));
   for (int c = 0; c < points.cols; ++c) x_per_z[c] = (c * s - K.cx) / K.fx;
+  const float inf = std::numeric_limits<float>::infinity();
+  const int cols = points.cols;
+  const float* xz = x_per_z.data();
   for (int r = 0; r < points.rows; ++r) {
     const float* d = depth.ptr<float>(r * s);
-    cv::Vec3f* o = points.ptr<cv::Vec3f>(r);
+    float* o = points.ptr<float>(r);
     const float y_per_z = (r * s - K.cy) / K.fy;
     const int* l = only_labelled ? only_labelled->ptr<int>(r) : nullptr;
-    for (int c = 0; c < points.cols; ++c) {
-      const float z = l && l[c] <= 0 ? nan : d[c * s];
-      if (std::isfinite(z) && z > 0.0f) {
-        o[c] = cv::Vec3f(x_per_z[c] * z, y_per_z * z, z);
-      } else {
-        o[c] = cv::Vec3f(nan, nan, nan);
-      }
+    // Without branches (NaN fails both comparisons), so that the compiler vectorises it.
+    const auto put = [&](int c, float z) {
+      const bool valid = (z > 0.0f) & (z < inf);  // std::isfinite(z) && z > 0
+      const float x = xz[c] * z, y = y_per_z * z;   // computed either way: a select, no jump
+      o[3 * c] = valid ? x : nan;
+      o[3 * c + 1] = valid ? y : nan;
+      o[3 * c + 2] = valid ? z : nan;
+    };
+    if (l) {
+      for (int c = 0; c < cols; ++c) put(c, l[c] <= 0 ? nan : d[c * s]);
+    } else {
+      for (int c = 0; c < cols; ++c) put(c, d[c * s]);
     }
   }
 }
@@ -170,20 +178,29 @@ void segmentRobust(const SegmentationParams& params, SegmentationResult& out) {
   // scan order: numbering the roots as they come numbers the regions 1..n in root order.
   // Every pixel's parent is in its set and never after it (unite and findRoot only point to
   // smaller indices), so it is numbered already: a pixel takes its parent's number.
-  int regions = 0;
+  // The pixels per region are counted here too, for compactLabels.
+  std::vector<int>& count = out.scratch.region_pixels;
+  count.assign(1, 0);
   for (int r = 0; r < rows; ++r) {
     const uchar* k = keep.ptr<uchar>(r);
     for (int c = 0; c < cols; ++c) {
       const int i = r * cols + c;
       if (!k[c]) {
         labels[i] = 0;
+        ++count[0];
         continue;
       }
       const int up = parent[i];
-      labels[i] = up == i ? ++regions : labels[up];
+      if (up == i) {
+        labels[i] = static_cast<int>(count.size());
+        count.push_back(1);
+      } else {
+        labels[i] = labels[up];
+        ++count[labels[i]];
+      }
     }
   }
-  out.num_regions = compactLabels(out.labels, regions, params.min_region_pixels);
+  out.num_regions = compactLabels(out.labels, count, params.min_region_pixels);
 }
 
 }  // namespace
@@ -194,6 +211,11 @@ int compactLabels(cv::Mat& labels, int max_label, int min_pixels) {
     const int* l = labels.ptr<int>(r);
     for (int c = 0; c < labels.cols; ++c) ++count[l[c]];
   }
+  return compactLabels(labels, count, min_pixels);
+}
+
+int compactLabels(cv::Mat& labels, const std::vector<int>& count, int min_pixels) {
+  const int max_label = static_cast<int>(count.size()) - 1;
   std::vector<int> big;
   for (int k = 1; k <= max_label; ++k) {
     if (count[k] >= min_pixels) big.push_back(k);

@@ -70,6 +70,7 @@ int workingStride(const SegmentationParams& params, int width);
 // a small benchmark process did), so the buffers do not leave it to chance.
 struct SegmentationScratch {
   std::vector<int> union_find;  // region growing's parent per pixel
+  std::vector<int> region_pixels;  // pixels per region as region growing numbers them
   cv::Mat keep, wall;           // candidate and wall masks
   WallScratch walls;
 };
@@ -120,5 +121,8 @@ void segmentPaper(const SegmentationParams& params, SegmentationResult& out);
 
 // Relabels 1..n by descending size, dropping regions smaller than min_pixels; returns n.
 int compactLabels(cv::Mat& labels, int max_label, int min_pixels);
+// The same with the pixels of each label 0..max_label already counted (count.size() is
+// max_label + 1).
+int compactLabels(cv::Mat& labels, const std::vector<int>& count, int min_pixels);
 
 }  // namespace pdt
