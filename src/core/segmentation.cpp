@@ -54,10 +54,11 @@ void buildPoints(const cv::Mat& depth, const CameraIntrinsics& K, int s, cv::Mat
     float* o = points.ptr<float>(r);
     const float y_per_z = (r * s - K.cy) / K.fy;
     const int* l = only_labelled ? only_labelled->ptr<int>(r) : nullptr;
-    // Without branches (NaN fails both comparisons), so that the compiler vectorises it.
+    // The label test is hoisted out of the plain case's loop. (GCC still branches on the
+    // depth comparisons here; writing them as selects did not vectorise this loop.)
     const auto put = [&](int c, float z) {
       const bool valid = (z > 0.0f) & (z < inf);  // std::isfinite(z) && z > 0
-      const float x = xz[c] * z, y = y_per_z * z;   // computed either way: a select, no jump
+      const float x = xz[c] * z, y = y_per_z * z;
       o[3 * c] = valid ? x : nan;
       o[3 * c + 1] = valid ? y : nan;
       o[3 * c + 2] = valid ? z : nan;
