@@ -8,7 +8,8 @@ binary (a shared virtual machine), so a change of a few per cent shows only here
 BAG goes through pdt_offline (shipped config); only PersonDetector::detect is counted, not
 the bag's decoding. With --reference-exe (a pdt_offline built from another commit, e.g. in a
 git worktree), that binary runs on the same frames beside this one, with its own libraries.
-Prints instructions per frame for detect and its stages (inclusive), and the change.
+Prints instructions per frame for detect and its stages (inclusive), the part spent in pdt's
+own functions (self cost in libpdt_core; the rest is OpenCV, libc, ...), and the change.
 Needs valgrind (`apt-get install valgrind`); about 4 s of wall time per frame.
 """
 
@@ -36,6 +37,7 @@ STAGES = [
     ("  HOG", "pdt::HogClassifier::classify("),
     ("  Haar (off the graph's critical path)", "pdt::PersonDetector::haarLayer("),
 ]
+OWN = "pdt's own code (self cost in libpdt_core)"
 
 
 def count(exe: Path, bag: str, max_frames: int, workdir: Path) -> tuple[dict, int]:
@@ -53,14 +55,24 @@ def count(exe: Path, bag: str, max_frames: int, workdir: Path) -> tuple[dict, in
                           capture_output=True, text=True, check=True).stdout
     frames = sum(1 for _ in open(run / "timings.csv")) - 1
     found = {}
+    for ir, name in annotated(text):
+        for label, prefix in STAGES:
+            if label not in found and name.startswith(prefix):
+                found[label] = ir
+    # pdt's own code: the self cost of the functions in libpdt_core (the rest is OpenCV,
+    # libc, Eigen's out-of-line parts, ...).
+    self_text = subprocess.run(["callgrind_annotate", "--threshold=100", str(out)],
+                               capture_output=True, text=True, check=True).stdout
+    found[OWN] = sum(ir for ir, name in annotated(self_text) if "libpdt_core.so]" in name)
+    return found, frames
+
+
+def annotated(text: str):
+    """(instructions, function [object]) per function line of callgrind_annotate."""
     for line in text.splitlines():
         m = re.match(r"\s*([\d,]+) \([^)]*\)\s+\S*?:(.*)", line)
-        if not m:
-            continue
-        for label, prefix in STAGES:
-            if label not in found and m.group(2).startswith(prefix):
-                found[label] = int(m.group(1).replace(",", ""))
-    return found, frames
+        if m:
+            yield int(m.group(1).replace(",", "")), m.group(2)
 
 
 def main(argv=None) -> int:
@@ -86,7 +98,7 @@ def main(argv=None) -> int:
     names = [n for n, _ in runs]
     print("| stage | " + " | ".join(names) + (" | change |" if len(names) == 2 else " |"))
     print("|---" * (len(names) + 1 + (len(names) == 2)) + "|")
-    for label, _ in STAGES:
+    for label in [label for label, _ in STAGES] + [OWN]:
         vals = [results[n].get(label) for n in names]
         cells = [f"{v / 1e6:.2f}" if v is not None else "-" for v in vals]
         change = ""

@@ -90,7 +90,6 @@ void segmentRobust(const SegmentationParams& params, SegmentationResult& out) {
   const cv::Mat& pts = out.points;
   cv::Mat& keep = out.scratch.keep;
   keep.create(pts.size(), CV_8UC1);  // every pixel is written
-  out.floor_pixels = 0;
   const bool has_floor = out.floor.valid();
   const Eigen::Vector3f n = out.floor.plane.normal;
   const float offset = out.floor.plane.offset;
@@ -114,8 +113,7 @@ void segmentRobust(const SegmentationParams& params, SegmentationResult& out) {
     }
   }
   out.floor_pixels = floor_pixels;
-  const Eigen::Vector3f up = out.floor.valid() ? out.floor.plane.normal
-                                               : Eigen::Vector3f(0.0f, -1.0f, 0.0f);
+  const Eigen::Vector3f up = has_floor ? n : Eigen::Vector3f(0.0f, -1.0f, 0.0f);
   const float s = static_cast<float>(out.downsample);
   cv::Mat& wall = out.scratch.wall;
   out.wall_pixels = findWalls(pts, keep, up, s * s / (out.intrinsics.fx * out.intrinsics.fy),
