@@ -43,6 +43,32 @@ hog:
   # Blob tops lower than this above the floor are scored by it, metres (default 1.45: a
   # seated adult's head is 1.0-1.45 m above the floor, a standing one's 1.5-1.9 m).
   seated_max_top: 1.45
+# HOG results kept for windows whose picture has not changed (src/core/hog_reuse.cpp): in a
+# home most of what passes the blob filter stands still between frames (a person waiting or
+# talking, a coat stand, a chair), HOG gives the same picture the same descriptor, and it is
+# the detector's largest per-blob cost. A blob's window gets the result HOG gave a window of
+# the previous frame when the two windows nearly coincide and the picture HOG scored there
+# has not changed, by the test of haar/reuse_max_grey_step.
+hog_reuse:
+  # Largest change of an 8x8-pixel block's mean, in any colour channel, of the region HOG
+  # scored first (64x128 window pixels), grey levels (default 0: HOG scores every window;
+  # 4 here, as haar/reuse_max_grey_step: camera noise moves a block mean by well under one
+  # level, a hand or an arm by tens).
+  max_grey_step: 4.0
+  # The windows' u, v_top and v_bottom each differ by at most this fraction of the body's
+  # pixel height (default 0.04: under half a HOG cell, 8 of the window's 96 body pixels).
+  max_window_shift: 0.04
+  # A reused result is at most this old, by the images' stamps, seconds (default 1.0): HOG
+  # looks again at every window at least this often.
+  max_age: 1.0
+  # Only a result at least this far from every score at which a decision changes
+  # (hog/hit_threshold, the retries' raised bars head_dropout_margin and
+  # unverified_floor_margin above it, head_shoulders/min_hog_margin_uncut) is reused, SVM
+  # margin units (default 1.0). A few pixels' jitter of the blob's window moves HOG's
+  # score by several tenths between frames (a close person's: 0.0-0.8 over 40 frames in
+  # SYNTHETIC close_upper_body): a verdict near a threshold is a sample of that noise, and
+  # held it would repeat its error frame after frame, which is what confirms a track.
+  min_margin: 1.0
 haar:
   # Upper-body cascade from Debian's opencv-data
   # (default /usr/share/opencv4/haarcascades/haarcascade_upperbody.xml).

@@ -225,6 +225,10 @@ PersonDetectorParams loadPersonDetectorParams(const ParamReader& r) {
   r.get("hog/seated_model_path", p.hog.seated_model_path);
   r.get("hog/seated_hit_threshold", p.hog.seated_hit_threshold);
   r.get("hog/seated_max_top", p.hog.seated_max_top);
+  r.get("hog_reuse/max_grey_step", p.hog_reuse.max_grey_step);
+  r.get("hog_reuse/max_window_shift", p.hog_reuse.max_window_shift);
+  r.get("hog_reuse/max_age", p.hog_reuse.max_age);
+  r.get("hog_reuse/min_margin", p.hog_reuse.min_margin);
   r.get("haar/cascade_path", p.haar.cascade_path);
   r.get("haar/asynchronous", p.haar.asynchronous);
   r.get("haar/idle_priority", p.haar.idle_priority);

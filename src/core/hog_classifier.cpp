@@ -43,22 +43,36 @@ void loadHogModel(const std::string& path, cv::HOGDescriptor& hog) {
   hog.setSVMDetector(std::vector<float>(detector.begin<float>(), detector.end<float>()));
 }
 
-cv::Mat extractWindowRegion(const cv::Mat& image, const PersonWindow& w, float scale,
-                            const cv::Size& win_size, float top_margin, float body_height,
-                            int search_px, cv::Point2f* origin, float* px_per_window_px) {
+std::optional<WindowGeometry> windowGeometry(const cv::Mat& image, const PersonWindow& w,
+                                             float scale, const cv::Size& win_size,
+                                             float top_margin, float body_height,
+                                             int search_px) {
   const float body_px = (w.v_bottom - w.v_top) * scale;
   // Also rejects absurd windows (a near-degenerate floor projection) before int overflow.
   if (!(body_px > 1.0f) || body_px > 20.0f * image.rows || image.empty() ||
       !std::isfinite(w.u) || !std::isfinite(w.v_top) || std::abs(w.u) > 1e5f ||
       std::abs(w.v_top) > 1e5f) {
-    return {};
+    return std::nullopt;
   }
-  const float k = body_height / body_px;  // window px per image px
-  const cv::Size out_size(win_size.width + 2 * search_px, win_size.height + 2 * search_px);
+  WindowGeometry g;
+  g.k = body_height / body_px;
+  g.size = cv::Size(win_size.width + 2 * search_px, win_size.height + 2 * search_px);
   // Vertical centre kept fixed across scales: head and feet estimates err symmetrically.
   const float vc = 0.5f * (w.v_top + w.v_bottom);
-  const float ox = w.u - (0.5f * win_size.width + search_px) / k;
-  const float oy = vc - (top_margin + 0.5f * body_height + search_px) / k;
+  g.origin.x = w.u - (0.5f * win_size.width + search_px) / g.k;
+  g.origin.y = vc - (top_margin + 0.5f * body_height + search_px) / g.k;
+  return g;
+}
+
+cv::Mat extractWindowRegion(const cv::Mat& image, const PersonWindow& w, float scale,
+                            const cv::Size& win_size, float top_margin, float body_height,
+                            int search_px, cv::Point2f* origin, float* px_per_window_px) {
+  const std::optional<WindowGeometry> g =
+      windowGeometry(image, w, scale, win_size, top_margin, body_height, search_px);
+  if (!g) return {};
+  const float k = g->k;
+  const cv::Size out_size = g->size;
+  const float ox = g->origin.x, oy = g->origin.y;
   if (origin) *origin = {ox, oy};
   if (px_per_window_px) *px_per_window_px = 1.0f / k;
 
@@ -88,6 +102,40 @@ cv::Mat extractWindowRegion(const cv::Mat& image, const PersonWindow& w, float s
   cv::copyMakeBorder(resized, out, dy0, out_size.height - dy1, dx0, out_size.width - dx1,
                      cv::BORDER_REPLICATE);
   return out;
+}
+
+cv::Mat windowThumbnail(const cv::Mat& bgr, const WindowGeometry& g, int block) {
+  const int bw = g.size.width / block, bh = g.size.height / block;
+  if (bgr.type() != CV_8UC3 || bw < 1 || bh < 1) return {};
+  // Nearest full-image pixel per window pixel, clamped to the image (the border replicated,
+  // as extractWindowRegion does).
+  std::vector<int> col(static_cast<size_t>(bw) * block), row(static_cast<size_t>(bh) * block);
+  const auto source = [&](int i, float o, int n) {
+    return std::clamp(static_cast<int>(std::floor(o + (i + 0.5f) / g.k)), 0, n - 1);
+  };
+  for (size_t x = 0; x < col.size(); ++x) {
+    col[x] = source(static_cast<int>(x), g.origin.x, bgr.cols);
+  }
+  for (size_t y = 0; y < row.size(); ++y) {
+    row[y] = source(static_cast<int>(y), g.origin.y, bgr.rows);
+  }
+  cv::Mat sums(bh, bw, CV_32SC3, cv::Scalar::all(0));
+  for (int y = 0; y < static_cast<int>(row.size()); ++y) {
+    const uchar* src = bgr.ptr<uchar>(row[y]);
+    int* s = sums.ptr<int>(y / block);
+    const int* c = col.data();
+    for (int bx = 0; bx < bw; ++bx, s += 3) {
+      for (int j = 0; j < block; ++j, ++c) {
+        const uchar* p = src + 3 * *c;
+        s[0] += p[0];
+        s[1] += p[1];
+        s[2] += p[2];
+      }
+    }
+  }
+  cv::Mat means;
+  sums.convertTo(means, CV_32FC3, 1.0 / (block * block));
+  return means;
 }
 
 HogClassifier::HogClassifier(const HogParams& params) : params_(params) {
@@ -152,6 +200,14 @@ double HogClassifier::scoreOneWindow(const cv::Mat& window, bool seated, bool* b
     best = std::max(best, s);
   }
   return best;
+}
+
+cv::Mat HogClassifier::expectedThumbnail(const cv::Mat& bgr, const PersonWindow& w) const {
+  const cv::Size win = hogs_.front().winSize;
+  const std::optional<WindowGeometry> g =
+      windowGeometry(bgr, w, params_.scales.front(), win, params_.top_margin,
+                     params_.body_height, params_.search_strides * hogs_.front().blockStride.width);
+  return g ? windowThumbnail(bgr, *g, hogs_.front().cellSize.width) : cv::Mat();
 }
 
 std::optional<HogHit> HogClassifier::classify(const cv::Mat& bgr, const PersonWindow& w,

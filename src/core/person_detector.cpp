@@ -176,8 +176,17 @@ PersonWindow personWindow(const Blob& blob, const FloorEstimate& floor,
   return w;
 }
 
+std::vector<double> hogDecisionThresholds(const PersonDetectorParams& p) {
+  const double t = p.hog.hit_threshold;
+  return {t, t + p.head_dropout_margin, t + p.unverified_floor_margin,
+          p.head_shoulders.min_hog_margin_uncut};
+}
+
 PersonDetector::PersonDetector(const PersonDetectorParams& params, HaarDetectFn haar)
-    : params_(params), hog_(params.hog), floor_tracker_(params.segmentation.floor_tracking) {
+    : params_(params),
+      hog_(params.hog),
+      hog_reuse_(params.hog_reuse, hogDecisionThresholds(params)),
+      floor_tracker_(params.segmentation.floor_tracking) {
   if (params_.use_haar) {
     haar_ = haar ? std::make_unique<HaarFallback>(params_.haar, std::move(haar))
                  : std::make_unique<HaarFallback>(params_.haar);
@@ -332,15 +341,15 @@ void PersonDetector::headShouldersLayer(const cv::Mat& depth, const CameraIntrin
 
 HogHit PersonDetector::classifyBlob(const cv::Mat& bgr, const cv::Mat& depth,
                                    const CameraIntrinsics& k, const FloorEstimate& floor,
-                                   const Blob& b) const {
+                                   const Blob& b) {
   const bool top_cut = borderContact(depth, b.bbox).top;
   const bool seated = hog_.hasSeatedModel() && floor.valid() && !top_cut &&
                       b.top_height < params_.hog.seated_max_top;
-  HogHit hit = hog_.classify(bgr, personWindow(b, floor, k, params_, top_cut), seated)
+  HogHit hit = hog_reuse_.classify(hog_, bgr, personWindow(b, floor, k, params_, top_cut), seated)
                    .value_or(HogHit{-std::numeric_limits<double>::infinity(), {}, false});
   // A second try doubles the chances of a false hit: it must clear a higher bar.
   const auto retry = [&](const PersonWindow& w, float margin) {
-    const auto second = hog_.classify(bgr, w);
+    const auto second = hog_reuse_.classify(hog_, bgr, w, false);
     if (second && second->score > hit.score) {
       hit = *second;
       hit.person = hit.score > params_.hog.hit_threshold + margin;
@@ -421,6 +430,7 @@ PersonDetectionResult PersonDetector::classify(
   out.floor = floor;
   out.blobs = std::move(blobs);
   floor_ = floor;
+  hog_reuse_.beginFrame(stamp);
   // The floor, not the prior, decides height, pitch and roll: heights and ground points must
   // agree with the floor the blobs were measured against.
   T_base_camera_ = floor.valid() ? mountingOnFloor(T_base_camera, floor.plane)

@@ -97,6 +97,9 @@ class DetectorNodelet : public nodelet::Nodelet {
                  d.add("haar_results_too_old", hs.stale);
                  d.add("haar_regions_scanned", hs.regions_run);
                  d.add("haar_regions_reused_unchanged", hs.regions_reused);
+                 const HogReuseStats hr = detector_->hogReuseStats();
+                 d.add("hog_windows_scored", hr.windows_scored);
+                 d.add("hog_windows_reused_unchanged", hr.windows_reused);
                  const std::string why = detector_->haarWorkerPriorityError();
                  d.add("haar_worker_priority", why.empty() ? "as configured" : why);
                  // At idle priority a saturated core starves the cascade: its results come

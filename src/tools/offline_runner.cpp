@@ -402,6 +402,7 @@ int main(int argc, char** argv) {
                                : config.detector.hog.model == pdt::HogModel::kFile ? "file" : "both")},
       {"hog_model_path", jsonString(absolute(config.detector.hog.model_path))}};
   const pdt::HaarStats haar = pipeline ? pipeline->haarStats() : pdt::HaarStats{};
+  const pdt::HogReuseStats hog = pipeline ? pipeline->hogReuseStats() : pdt::HogReuseStats{};
   const std::vector<std::pair<std::string, std::string>> counts = {
       {"depth_messages", std::to_string(c.depth)}, {"rgb_messages", std::to_string(c.rgb)},
       {"unpaired_depth", std::to_string(c.unpaired_depth)},
@@ -416,7 +417,9 @@ int main(int argc, char** argv) {
       {"skipped", pdt::jsonObject(skipped, 3)}, {"corrupt_messages", pdt::jsonObject(corrupt, 3)},
       {"haar", pdt::jsonObject({{"cascade_runs", std::to_string(haar.completed)},
                                 {"regions_scanned", std::to_string(haar.regions_run)},
-                                {"regions_reused", std::to_string(haar.regions_reused)}}, 3)}};
+                                {"regions_reused", std::to_string(haar.regions_reused)}}, 3)},
+      {"hog", pdt::jsonObject({{"windows_scored", std::to_string(hog.windows_scored)},
+                               {"windows_reused", std::to_string(hog.windows_reused)}}, 3)}};
   // What was read: the topics used and how they were chosen, the stamp offset.
   const pdt::TopicSelection& sel = input->selection();
   auto topicJson = [](const pdt::SelectedTopic& t) {

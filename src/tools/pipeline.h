@@ -44,6 +44,9 @@ class Pipeline {
 
   // The integrated detector's Haar fallback counts (zeros for the other variants).
   HaarStats haarStats() const { return detector_ ? detector_->haarStats() : HaarStats{}; }
+  HogReuseStats hogReuseStats() const {
+    return detector_ ? detector_->hogReuseStats() : HogReuseStats{};
+  }
   const TrackingSession& session() const { return session_; }
   TrackingSession& session() { return session_; }
 

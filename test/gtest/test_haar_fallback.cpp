@@ -13,6 +13,7 @@
 #include <thread>
 #include <vector>
 
+#include "image_noise.h"
 #include "pcd_frame.h"
 #include "pdt/core/haar_fallback.h"
 #include "shipped_config.h"
@@ -176,13 +177,7 @@ TEST(HaarFallback, SynchronousModeAndLatencyWindowInTime) {
 }
 
 // The real five_people frame with camera noise of `sigma` grey levels (fixed seed).
-cv::Mat noisy(const cv::Mat& bgr, double sigma, int seed) {
-  cv::Mat noise(bgr.size(), CV_16SC3), out;
-  cv::setRNGSeed(seed);
-  cv::randn(noise, cv::Scalar::all(0), cv::Scalar::all(sigma));
-  cv::add(bgr, noise, out, cv::noArray(), CV_8UC3);
-  return out;
-}
+using pdt_test::noisy;
 
 pdt::HaarRequest at(uint64_t frame, const cv::Mat& bgr, const cv::Rect& box, double stamp) {
   return pdt::makeHaarRequest(frame, bgr, {box}, stamp);

@@ -231,6 +231,9 @@ class PipelineTest(unittest.TestCase):
         self.assertEqual(detector["haar_worker_priority"], "as configured")
         self.assertGreaterEqual(int(detector["haar_cascade_runs"]),
                                 int(detector["haar_results_too_old"]))
+        # HOG scored blobs; a window whose picture did not change may get an earlier result.
+        self.assertGreater(int(detector["hog_windows_scored"]), 0)
+        self.assertIn("hog_windows_reused_unchanged", detector)
 
     def diagnostics_for(self, stage):
         return next(v for k, v in self.diagnostics.items() if k.endswith(stage))

@@ -70,6 +70,24 @@ struct HogHit {
   bool own_model_only = false;
 };
 
+// Where the window region for a PersonWindow at `scale` lies in the image (see
+// extractWindowRegion); nullopt for a degenerate window.
+struct WindowGeometry {
+  cv::Point2f origin;  // full-image position of the region's top-left corner
+  float k = 1.0f;      // window pixels per full-image pixel
+  cv::Size size;       // the region, window pixels
+};
+std::optional<WindowGeometry> windowGeometry(const cv::Mat& image, const PersonWindow& w,
+                                             float scale, const cv::Size& win_size,
+                                             float top_margin, float body_height,
+                                             int search_px);
+
+// The means of `block` x `block` window-pixel blocks of that region (CV_32FC3), each window
+// pixel sampled at its nearest image pixel: a cheap picture of what HOG sees there, for
+// telling whether it changed (no anti-aliasing, unlike extractWindowRegion; empty when
+// `bgr` is not CV_8UC3).
+cv::Mat windowThumbnail(const cv::Mat& bgr, const WindowGeometry& g, int block);
+
 // The window extracted for a PersonWindow at `scale`, with `search_px` extra window
 // pixels on every side (anti-aliased resize, border replicated). scripts/train_hog_svm.py
 // mirrors this function; change both together.
@@ -87,6 +105,9 @@ class HogClassifier {
   // `seated`: the blob's top is at a seated height, so the seated model scores it too.
   std::optional<HogHit> classify(const cv::Mat& bgr, const PersonWindow& w,
                                  bool seated = false) const;
+  // windowThumbnail of the region classify scores first (the first of params().scales), in
+  // blocks of one HOG cell; empty when it does not fit.
+  cv::Mat expectedThumbnail(const cv::Mat& bgr, const PersonWindow& w) const;
   bool hasSeatedModel() const { return !seated_.empty(); }
 
   const cv::HOGDescriptor& descriptor() const { return hogs_.front(); }

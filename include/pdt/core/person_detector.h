@@ -19,6 +19,7 @@
 #include "pdt/core/haar_fallback.h"
 #include "pdt/core/head_shoulders.h"
 #include "pdt/core/hog_classifier.h"
+#include "pdt/core/hog_reuse.h"
 #include "pdt/core/segmentation.h"
 #include "pdt/core/sensor_model.h"
 
@@ -31,6 +32,8 @@ struct PersonDetectorParams {
   SegmentationParams segmentation;
   BlobFilterParams filter;
   HogParams hog;
+  // HOG results kept for windows whose picture has not changed (default off).
+  HogReuseParams hog_reuse;
   HaarParams haar;
   bool use_haar = true;            // the fallback layer (default on)
   // Depth head-and-shoulders profile for close people whose legs are out of view
@@ -195,6 +198,8 @@ class PersonDetector {
   // The Haar fallback's counters (HaarStats::replaced: asynchronous requests replaced
   // before the worker took them); all zero without Haar.
   HaarStats haarStats() const;
+  // HOG windows scored and reused (hog_reuse).
+  HogReuseStats hogReuseStats() const { return hog_reuse_.stats(); }
 
  private:
   PersonDetection makeDetection(DetectorLayer layer, double confidence,
@@ -223,13 +228,14 @@ class PersonDetector {
                  PersonDetectionResult& out);
   // HOG on an accepted blob, with the second-chance windows (head dropout, unverified floor).
   HogHit classifyBlob(const cv::Mat& bgr, const cv::Mat& depth, const CameraIntrinsics& k,
-                      const FloorEstimate& floor, const Blob& b) const;
+                      const FloorEstimate& floor, const Blob& b);
   std::vector<PersonDetection> suppress(std::vector<PersonDetection> found) const;
   static void checkImages(const cv::Mat& bgr, const cv::Mat& depth);
   void addAppearance(const cv::Mat& bgr, const cv::Mat& depth, PersonDetection& d);
 
   PersonDetectorParams params_;
   HogClassifier hog_;
+  HogReuse hog_reuse_;
   std::unique_ptr<HaarFallback> haar_;
   SegmentationResult seg_;  // buffers reused across frames
   FloorTracker floor_tracker_;
@@ -238,6 +244,10 @@ class PersonDetector {
   cv::Mat appearance_mask_;  // full-size buffer; only each torso's region is written
   CameraMount2D mount_;
 };
+
+// The HOG scores at which the detector's decisions change: hit_threshold, the two retries'
+// raised bars, and the head-and-shoulders layer's min_hog_margin_uncut (NaN when off).
+std::vector<double> hogDecisionThresholds(const PersonDetectorParams& params);
 
 // The depth test of a Haar upper-body box at depth `z` (see haar_silhouette).
 bool upperBodySilhouette(const cv::Mat& depth, const cv::Rect& box, float z,
