@@ -47,13 +47,13 @@ hog:
 # home most of what passes the blob filter stands still between frames (a person waiting or
 # talking, a coat stand, a chair), HOG gives the same picture the same descriptor, and it is
 # the detector's largest per-blob cost. A blob's window gets the result HOG gave a window of
-# the previous frame when the two windows nearly coincide and the picture HOG scored there
-# has not changed, by the test of haar/reuse_max_grey_step.
+# the previous frame when the two windows nearly coincide, the picture HOG scored there has
+# not changed, and its verdict was clear.
 hog_reuse:
-  # Largest change of an 8x8-pixel block's mean, in any colour channel, of the region HOG
-  # scored first (64x128 window pixels), grey levels (default 0: HOG scores every window;
-  # 4 here, as haar/reuse_max_grey_step: camera noise moves a block mean by well under one
-  # level, a hand or an arm by tens).
+  # Largest change of a HOG cell's mean (8x8 window pixels of the region HOG scored first,
+  # each sampled at its nearest image pixel), in any colour channel, grey levels (default 0:
+  # HOG scores every window; 4 here, as haar/reuse_max_grey_step: camera noise moves a
+  # cell's mean by well under one level, a hand or an arm by tens).
   max_grey_step: 4.0
   # The windows' u, v_top and v_bottom each differ by at most this fraction of the body's
   # pixel height (default 0.04: under half a HOG cell, 8 of the window's 96 body pixels).
