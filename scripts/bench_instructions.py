@@ -3,11 +3,14 @@
 on every run, where this machine's ms per frame move by up to 50 % between runs of one
 binary (a shared virtual machine), so a change of a few per cent shows only here.
 
-    python scripts/bench_instructions.py BAG [--max-frames 60] [--reference-exe PATH]
+    python scripts/bench_instructions.py BAG [--max-frames 60] [--config-dir DIR]
+        [--reference-exe PATH] [--reference-config-dir DIR]
 
-BAG goes through pdt_offline (shipped config); only PersonDetector::detect is counted, not
-the bag's decoding. With --reference-exe (a pdt_offline built from another commit, e.g. in a
-git worktree), that binary runs on the same frames beside this one, with its own libraries.
+BAG goes through pdt_offline (shipped config, or --config-dir); only PersonDetector::detect
+is counted, not the bag's decoding. With --reference-exe (a pdt_offline built from another
+commit, e.g. in a git worktree), that binary runs on the same frames beside this one, with
+its own libraries; with --reference-config-dir, the reference (this build unless
+--reference-exe) reads that config instead (a config copy with one key changed).
 Prints instructions per frame for detect and its stages (inclusive), the part spent in pdt's
 own functions (self cost in libpdt_core; the rest is OpenCV, libc, ...), and the change.
 Needs valgrind (`apt-get install valgrind`); about 4 s of wall time per frame.
@@ -34,13 +37,15 @@ STAGES = [
                 "3, 1> const&, float, pdt::WallParams const&, cv::Mat&, pdt::WallScratch&)"),
     ("blob filter", "pdt::filterBlobs(pdt::SegmentationResult&, pdt::BlobFilterParams const&)"),
     ("classify", "pdt::PersonDetector::classify("),
-    ("  HOG", "pdt::HogClassifier::classify("),
+    # with the reuse of unchanged windows' results where the build has it (hog_reuse.h)
+    ("  HOG", ("pdt::HogReuse::classify(", "pdt::HogClassifier::classify(")),
     ("  Haar (off the graph's critical path)", "pdt::PersonDetector::haarLayer("),
 ]
 OWN = "pdt's own code (self cost in libpdt_core)"
 
 
-def count(exe: Path, bag: str, max_frames: int, workdir: Path) -> tuple[dict, int]:
+def count(exe: Path, bag: str, max_frames: int, workdir: Path,
+          config_dir: Path | None) -> tuple[dict, int]:
     """Inclusive instructions per stage, and the frames processed."""
     out = workdir / "callgrind.out"
     env = dict(os.environ)
@@ -49,16 +54,20 @@ def count(exe: Path, bag: str, max_frames: int, workdir: Path) -> tuple[dict, in
     run = workdir / "run"
     subprocess.run(["valgrind", "--tool=callgrind", f"--callgrind-out-file={out}",
                     "--toggle-collect=pdt::PersonDetector::detect(*", str(exe), bag,
-                    "--out", str(run), "--quiet", "--max-frames", str(max_frames)],
+                    "--out", str(run), "--quiet", "--max-frames", str(max_frames)]
+                   + (["--config-dir", str(config_dir)] if config_dir else []),
                    env=env, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     text = subprocess.run(["callgrind_annotate", "--inclusive=yes", "--threshold=100", str(out)],
                           capture_output=True, text=True, check=True).stdout
     frames = sum(1 for _ in open(run / "timings.csv")) - 1
+    lines = list(annotated(text))
     found = {}
-    for ir, name in annotated(text):
-        for label, prefix in STAGES:
-            if label not in found and name.startswith(prefix):
+    for label, prefixes in STAGES:
+        for prefix in (prefixes,) if isinstance(prefixes, str) else prefixes:
+            ir = next((ir for ir, name in lines if name.startswith(prefix)), None)
+            if ir is not None:
                 found[label] = ir
+                break
     # pdt's own code: the self cost of the functions in libpdt_core (the rest is OpenCV,
     # libc, Eigen's out-of-line parts, ...).
     self_text = subprocess.run(["callgrind_annotate", "--threshold=100", str(out)],
@@ -79,23 +88,26 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("bag")
     ap.add_argument("--max-frames", type=int, default=60)
+    ap.add_argument("--config-dir", type=Path, help="stage YAML files for this build")
     ap.add_argument("--reference-exe", type=Path, help="a pdt_offline from another commit")
+    ap.add_argument("--reference-config-dir", type=Path,
+                    help="stage YAML files for the reference (default: this build)")
     a = ap.parse_args(argv)
     if not shutil.which("valgrind"):
         print("valgrind is not installed: apt-get install valgrind", file=sys.stderr)
         return 2
-    runs = [("this build", EXE)]
-    if a.reference_exe:
-        runs.insert(0, ("reference", a.reference_exe))
+    runs = [("this build", EXE, a.config_dir)]
+    if a.reference_exe or a.reference_config_dir:
+        runs.insert(0, ("reference", a.reference_exe or EXE, a.reference_config_dir))
     results = {}
-    for name, exe in runs:
+    for name, exe, config_dir in runs:
         with tempfile.TemporaryDirectory(prefix="pdt_instr_") as tmp:
-            print(f"{name}: {exe} on {a.bag} ...", flush=True)
-            per_stage, frames = count(exe, a.bag, a.max_frames, Path(tmp))
+            print(f"{name}: {exe} {config_dir or ''} on {a.bag} ...", flush=True)
+            per_stage, frames = count(exe, a.bag, a.max_frames, Path(tmp), config_dir)
         results[name] = {k: v / max(frames, 1) for k, v in per_stage.items()}
         print(f"  {frames} frames")
     print(f"\nmillion instructions per frame (callgrind, inclusive), {a.bag}")
-    names = [n for n, _ in runs]
+    names = [n for n, _, _ in runs]
     print("| stage | " + " | ".join(names) + (" | change |" if len(names) == 2 else " |"))
     print("|---" * (len(names) + 1 + (len(names) == 2)) + "|")
     for label in [label for label, _ in STAGES] + [OWN]:

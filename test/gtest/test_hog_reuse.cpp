@@ -19,8 +19,8 @@ using pdt_test::noisy;
 // HOG scores it 0.36, near the thresholds.
 pdt::PersonWindow middlePerson() { return {342.0f, 114.0f, 424.0f}; }
 
-// The room between the second and the middle person: HOG scores it -2.0, far below every
-// threshold (a clear verdict, hog_reuse/min_margin).
+// A window centred between the second (u 189 px) and the middle person (u 342 px): HOG
+// scores it -2.0, far below every threshold (a clear verdict, hog_reuse/min_margin).
 pdt::PersonWindow between() { return {250.0f, 40.0f, 300.0f}; }
 
 pdt::PersonWindow shifted(pdt::PersonWindow w, float du) {
