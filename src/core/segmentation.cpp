@@ -85,6 +85,98 @@ void unite(std::vector<int>& parent, int a, int b) {
   if (a != b) parent[std::max(a, b)] = std::min(a, b);
 }
 
+// Region growing: union-find over 4-neighbours, where two kept neighbours join if their
+// depths are within edge_k * sigma_z + edge_c (and across up to bridge_invalid pixels
+// without depth). The row's depth tests run first, without branches so that they vectorise;
+// a run of left-joined pixels then is one set whose parent is its first pixel, and a run
+// unites with each run above it once, not once per pixel. The sets are those of joining
+// pixel by pixel, and every parent is at or before its pixel, so each set's root is its
+// first pixel in scan order, as segmentRobust's numbering needs. `parent` is written for
+// kept pixels only.
+void growRegions(const cv::Mat& pts, const cv::Mat& keep, const RobustSegmentationParams& rp,
+                 RegionRowScratch& rs, std::vector<int>& parent) {
+  const int rows = pts.rows, cols = pts.cols;
+  parent.resize(static_cast<size_t>(rows) * cols);
+  rs.resize(cols);
+  const float edge_k = rp.edge_k, edge_c = rp.edge_c;
+  const auto close = [edge_k, edge_c](float za, float zb) {
+    const float zm = 0.5f * (za + zb);
+    return std::abs(za - zb) <= edge_k * depthSigma(zm) + edge_c;
+  };
+  const auto invalid = [&](int r, int c) { return !(pts.ptr<cv::Vec3f>(r)[c][2] > 0.0f); };
+  // The nearest kept pixel left of / above (r, c) across at most bridge_invalid pixels that
+  // have no depth reading; -1 when there is none.
+  const int gap = std::max(0, rp.bridge_invalid);
+  const auto bridgeLeft = [&](int r, int c) {
+    for (int g = 1; g <= gap && c - g - 1 >= 0 && invalid(r, c - g); ++g) {
+      if (keep.ptr<uchar>(r)[c - g - 1]) return c - g - 1;
+    }
+    return -1;
+  };
+  const auto bridgeUp = [&](int r, int c) {
+    for (int g = 1; g <= gap && r - g - 1 >= 0 && invalid(r - g, c); ++g) {
+      if (keep.ptr<uchar>(r - g - 1)[c]) return r - g - 1;
+    }
+    return -1;
+  };
+  float* z = rs.z.data();
+  float* z_up = rs.z_up.data();
+  uchar* join_left = rs.join_left.data();
+  uchar* join_up = rs.join_up.data();
+  int* start_of = rs.start.data();        // this row: the first pixel of each kept pixel's run
+  int* start_up = rs.start_up.data();     // the same for the row above
+  for (int r = 0; r < rows; ++r) {
+    const cv::Vec3f* row = pts.ptr<cv::Vec3f>(r);
+    const uchar* k = keep.ptr<uchar>(r);
+    const uchar* ka = r > 0 ? keep.ptr<uchar>(r - 1) : nullptr;
+    for (int c = 0; c < cols; ++c) z[c] = row[c][2];
+    // keep is 0 / 1, so & is the logical and; NaN depths (not kept) compare false anyway.
+    join_left[0] = 0;
+    for (int c = 1; c < cols; ++c) {
+      join_left[c] = static_cast<uchar>(k[c] & k[c - 1] & close(z[c], z[c - 1]));
+    }
+    if (ka) {
+      for (int c = 0; c < cols; ++c) {
+        join_up[c] = static_cast<uchar>(k[c] & ka[c] & close(z[c], z_up[c]));
+      }
+    }
+    int start = -1, united_up = -1;  // this run's first pixel; the run above last united
+    for (int c = 0; c < cols; ++c) {
+      if (!k[c]) continue;
+      const int i = r * cols + c;
+      if (c > 0 && k[c - 1]) {
+        if (join_left[c]) {
+          parent[i] = start;
+        } else {
+          start = parent[i] = i;
+          united_up = -1;
+        }
+      } else {
+        start = parent[i] = i;
+        united_up = -1;
+        if (gap > 0) {
+          const int cl = bridgeLeft(r, c);
+          if (cl >= 0 && close(z[c], z[cl])) parent[i] = findRoot(parent, r * cols + cl);
+        }
+      }
+      start_of[c] = start;
+      if (ka && ka[c]) {
+        if (join_up[c] && start_up[c] != united_up) {
+          unite(parent, start, start_up[c]);
+          united_up = start_up[c];
+        }
+      } else if (gap > 0) {
+        const int ru = bridgeUp(r, c);
+        if (ru >= 0 && close(z[c], pts.ptr<cv::Vec3f>(ru)[c][2])) {
+          unite(parent, start, ru * cols + c);
+        }
+      }
+    }
+    std::swap(z, z_up);
+    std::swap(start_of, start_up);
+  }
+}
+
 void segmentRobust(const SegmentationParams& params, SegmentationResult& out) {
   const RobustSegmentationParams& rp = params.robust;
   const cv::Mat& pts = out.points;
@@ -120,56 +212,9 @@ void segmentRobust(const SegmentationParams& params, SegmentationResult& out) {
                               rp.walls, wall, out.scratch.walls);
   keep.setTo(0, wall);
 
-  const int rows = pts.rows;
   std::vector<int>& parent = out.scratch.union_find;
-  parent.resize(static_cast<size_t>(rows) * cols);
-  std::iota(parent.begin(), parent.end(), 0);
-  const auto close = [&](float za, float zb) {
-    const float zm = 0.5f * (za + zb);
-    return std::abs(za - zb) <= rp.edge_k * depthSigma(zm) + rp.edge_c;
-  };
-  const auto invalid = [&](int r, int c) { return !(pts.ptr<cv::Vec3f>(r)[c][2] > 0.0f); };
-  // The nearest kept pixel left of / above (r, c) across at most bridge_invalid pixels that
-  // have no depth reading; -1 when there is none.
-  const int gap = std::max(0, rp.bridge_invalid);
-  const auto bridgeLeft = [&](int r, int c) {
-    for (int g = 1; g <= gap && c - g - 1 >= 0 && invalid(r, c - g); ++g) {
-      if (keep.ptr<uchar>(r)[c - g - 1]) return c - g - 1;
-    }
-    return -1;
-  };
-  const auto bridgeUp = [&](int r, int c) {
-    for (int g = 1; g <= gap && r - g - 1 >= 0 && invalid(r - g, c); ++g) {
-      if (keep.ptr<uchar>(r - g - 1)[c]) return r - g - 1;
-    }
-    return -1;
-  };
-  for (int r = 0; r < rows; ++r) {
-    const cv::Vec3f* row = pts.ptr<cv::Vec3f>(r);
-    const cv::Vec3f* above = r > 0 ? pts.ptr<cv::Vec3f>(r - 1) : nullptr;
-    const uchar* k = keep.ptr<uchar>(r);
-    const uchar* ka = r > 0 ? keep.ptr<uchar>(r - 1) : nullptr;
-    for (int c = 0; c < cols; ++c) {
-      if (!k[c]) continue;
-      const int i = r * cols + c;
-      // Pixel i is still a set of its own here (earlier pixels only join smaller indices),
-      // so joining it to the left is unite(i, left) without the find for i.
-      if (c > 0 && k[c - 1]) {
-        if (close(row[c][2], row[c - 1][2])) parent[i] = findRoot(parent, i - 1);
-      } else if (gap > 0) {
-        const int cl = bridgeLeft(r, c);
-        if (cl >= 0 && close(row[c][2], row[cl][2])) parent[i] = findRoot(parent, r * cols + cl);
-      }
-      if (above && ka[c]) {
-        if (close(row[c][2], above[c][2])) unite(parent, i, i - cols);
-      } else if (gap > 0) {
-        const int ru = bridgeUp(r, c);
-        if (ru >= 0 && close(row[c][2], pts.ptr<cv::Vec3f>(ru)[c][2])) {
-          unite(parent, i, ru * cols + c);
-        }
-      }
-    }
-  }
+  growRegions(pts, keep, rp, out.scratch.rows, parent);
+  const int rows = pts.rows;
   if (!out.labels.isContinuous()) out.labels.release();  // a view handed in: not reused
   out.labels.create(pts.size(), CV_32SC1);  // continuous: pixel i is labels[i]
   int* labels = out.labels.ptr<int>(0);
@@ -177,28 +222,37 @@ void segmentRobust(const SegmentationParams& params, SegmentationResult& out) {
   // scan order: numbering the roots as they come numbers the regions 1..n in root order.
   // Every pixel's parent is in its set and never after it (unite and findRoot only point to
   // smaller indices), so it is numbered already: a pixel takes its parent's number.
-  // The pixels per region are counted here too, for compactLabels.
+  // The pixels per region are counted here too, for compactLabels: by runs of one number,
+  // as an increment per pixel of the same counter waits for the one before.
   std::vector<int>& count = out.scratch.region_pixels;
   count.assign(1, 0);
+  const int* const par = parent.data();
+  int run_label = 0, run_pixels = 0;
   for (int r = 0; r < rows; ++r) {
     const uchar* k = keep.ptr<uchar>(r);
     for (int c = 0; c < cols; ++c) {
       const int i = r * cols + c;
-      if (!k[c]) {
-        labels[i] = 0;
-        ++count[0];
-        continue;
+      int label = 0;
+      if (k[c]) {
+        const int up = par[i];
+        if (up == i) {
+          label = static_cast<int>(count.size());
+          count.push_back(0);
+        } else {
+          label = labels[up];
+        }
       }
-      const int up = parent[i];
-      if (up == i) {
-        labels[i] = static_cast<int>(count.size());
-        count.push_back(1);
+      labels[i] = label;
+      if (label == run_label) {
+        ++run_pixels;
       } else {
-        labels[i] = labels[up];
-        ++count[labels[i]];
+        count[run_label] += run_pixels;
+        run_label = label;
+        run_pixels = 1;
       }
     }
   }
+  count[run_label] += run_pixels;
   out.num_regions = compactLabels(out.labels, count, params.min_region_pixels);
 }
 

@@ -7,6 +7,7 @@
 
 #include "pdt/core/blob_filter.h"
 #include "shipped_config.h"
+#include "region_oracle.h"
 #include "synthetic_depth.h"
 
 namespace {
@@ -271,6 +272,40 @@ TEST(WorkingStride, FollowsTheImageWidth) {
   EXPECT_EQ(pdt::workingStride(p, 1280), 4);
   EXPECT_EQ(pdt::workingStride(p, 100), 1);     // never below 1
   EXPECT_EQ(pdt::workingStride(p, 20000), 16);  // nor above segmentDepth's limit
+}
+
+// The run-based region growing gives the labels of plain pixel-by-pixel union-find
+// (region_oracle.h) where runs and bridges are many: people, a wall and a box, with depth
+// noise and one pixel in eight without a reading, for bridges of 0 to 3 pixels.
+TEST(SegmentationSynthetic, RegionGrowingMatchesPixelByPixel) {
+  const Eigen::Isometry3f mount = pdt::mountingTransform(1.1f, 0.1f);
+  pdt_test::Scene scene;
+  scene.addWall(5.0f);
+  scene.addPerson(2.5f, 0.4f, 1.75f);
+  scene.addPerson(3.2f, -0.5f, 1.6f);
+  scene.addPerson(4.7f, 1.0f, 1.8f);
+  scene.boxes.push_back({{3.0f, 0.8f, 0.0f}, {3.6f, 1.6f, 0.8f}});
+  cv::Mat depth = pdt_test::renderDepth(scene, kK, mount);
+  cv::RNG rng(7);
+  for (int r = 0; r < depth.rows; ++r) {
+    for (int c = 0; c < depth.cols; ++c) {
+      float& d = depth.at<float>(r, c);
+      if (rng.uniform(0, 8) == 0) {
+        d = std::numeric_limits<float>::quiet_NaN();
+      } else if (d > 0.0f) {
+        d += static_cast<float>(rng.gaussian(pdt::depthSigma(d)));
+      }
+    }
+  }
+  for (const int bridge : {0, 1, 2, 3}) {
+    pdt::SegmentationParams params = pdt_test::shippedConfig().detector.segmentation;
+    params.robust.bridge_invalid = bridge;
+    pdt::SegmentationResult seg;
+    pdt::segmentDepth(depth, kK, params, mount, seg);
+    ASSERT_GT(seg.num_regions, 3) << "bridge " << bridge;
+    const cv::Mat expected = pdt_test::growRegionsPixelByPixel(seg, params);
+    EXPECT_EQ(cv::countNonZero(seg.labels != expected), 0) << "bridge " << bridge;
+  }
 }
 
 }  // namespace

@@ -4,9 +4,11 @@
 #include <cstdlib>
 #include <cstdio>
 #include <functional>
+#include <string>
 #include <vector>
 
 #include "pcd_frame.h"
+#include "region_oracle.h"
 #include "shipped_config.h"
 #include "pdt/core/blob_filter.h"
 
@@ -133,6 +135,26 @@ TEST(SegmentationReal, DeskSceneFewCandidates) {
     std::printf("[%s] %zu accepted (all false positives)\n", tag, res.accepted.size());
     if (mode == pdt::SegmentationMode::kRobust) {
       EXPECT_LE(res.accepted.size(), 1u);
+    }
+  }
+}
+
+// The run-based region growing gives the labels of plain pixel-by-pixel union-find
+// (region_oracle.h) on real frames, with the shipped bridge over pixels without depth,
+// without it, and with a wider one.
+TEST(SegmentationReal, RegionGrowingMatchesPixelByPixel) {
+  const pdt::PipelineConfig c = pdt_test::shippedConfig();
+  for (const char* name : {"five_people.pcd", "no_people_desk.pcd", "office_no_people.pcd"}) {
+    pdt_test::PcdFrame frame;
+    if (!loadOrSkip(name, frame)) PDT_REQUIRE_SHARED_DATA(std::string(name) + " not found");
+    for (const int bridge : {c.detector.segmentation.robust.bridge_invalid, 0, 3}) {
+      pdt::SegmentationParams params = c.detector.segmentation;
+      params.robust.bridge_invalid = bridge;
+      pdt::SegmentationResult seg;
+      pdt::segmentDepth(frame.depth, pdt::CameraIntrinsics{}, params, c.camera.mounting(), seg);
+      const cv::Mat expected = pdt_test::growRegionsPixelByPixel(seg, params);
+      ASSERT_GT(seg.num_regions, 2) << name;
+      EXPECT_EQ(cv::countNonZero(seg.labels != expected), 0) << name << " bridge " << bridge;
     }
   }
 }

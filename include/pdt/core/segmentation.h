@@ -9,6 +9,7 @@
 
 #include <opencv2/core.hpp>
 
+#include <cstdint>
 #include <optional>
 #include <vector>
 
@@ -68,8 +69,25 @@ int workingStride(const SegmentationParams& params, int width);
 // memory that glibc may return to the kernel and fault in, zeroed, on the next frame:
 // whether it does depends on the allocator's state (pdt_offline shows no extra page faults;
 // a small benchmark process did), so the buffers do not leave it to chance.
+// Region growing's per-row arrays (segmentation.cpp growRegions), one working row each.
+struct RegionRowScratch {
+  std::vector<float> z, z_up;               // this row's and the row above's depth
+  std::vector<uint8_t> join_left, join_up;  // 1 where a pixel joins its left / upper neighbour
+  std::vector<int> start, start_up;         // first pixel of each kept pixel's run
+  void resize(int cols) {
+    const size_t n = static_cast<size_t>(cols);
+    z.resize(n);
+    z_up.resize(n);
+    join_left.resize(n);
+    join_up.resize(n);
+    start.resize(n);
+    start_up.resize(n);
+  }
+};
+
 struct SegmentationScratch {
   std::vector<int> union_find;  // region growing's parent per pixel
+  RegionRowScratch rows;
   std::vector<int> region_pixels;  // pixels per region as region growing numbers them
   cv::Mat keep, wall;           // candidate and wall masks
   WallScratch walls;
