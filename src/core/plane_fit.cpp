@@ -1,6 +1,7 @@
 #include "pdt/core/plane_fit.h"
 
 #include <Eigen/Eigenvalues>
+#include <opencv2/core/hal/intrin.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
@@ -188,6 +189,46 @@ void markPlaneBand(const RowBands& rb, int cols, const FloorPlane& pl, uchar* ou
   }
 }
 
+// The terms markWallPieces sums over a piece's points p[0..n) (x, y, z interleaved): the
+// area pixel_area z^2 / cos(incidence), the incidence's cosine at least 0.2, and the
+// coordinates along the wall and up. Four points at a time with OpenCV's universal
+// intrinsics (std::sqrt does not vectorise: errno); each lane does the scalar code's float
+// operations in its order (Eigen's dot of 3: a0 + (a1 + a2)), so the values are the same.
+void wallTerms(const float* p, int n, const Eigen::Vector3f& normal, const Eigen::Vector3f& along,
+               const Eigen::Vector3f& up, float pixel_area, float* area, float* h, float* v) {
+  const auto dot = [](const Eigen::Vector3f& a, float x, float y, float z) {
+    return a.x() * x + (a.y() * y + a.z() * z);
+  };
+  int j = 0;
+#if CV_SIMD128
+  const cv::v_float32x4 nx = cv::v_setall_f32(normal.x()), ny = cv::v_setall_f32(normal.y()),
+                        nz = cv::v_setall_f32(normal.z()), ax = cv::v_setall_f32(along.x()),
+                        ay = cv::v_setall_f32(along.y()), az = cv::v_setall_f32(along.z()),
+                        ux = cv::v_setall_f32(up.x()), uy = cv::v_setall_f32(up.y()),
+                        uz = cv::v_setall_f32(up.z()), min_cos = cv::v_setall_f32(0.2f),
+                        pa = cv::v_setall_f32(pixel_area);
+  for (; j + 4 <= n; j += 4) {
+    cv::v_float32x4 x, y, z;
+    cv::v_load_deinterleave(p + 3 * j, x, y, z);
+    const cv::v_float32x4 s = cv::v_sqrt(x * x + (y * y + z * z));
+    const cv::v_float32x4 d = nx * (x / s) + (ny * (y / s) + nz * (z / s));
+    // max(abs(d), 0.2) is std::max(0.2f, |d|) for every non-NaN d
+    const cv::v_float32x4 cos_inc = cv::v_max(cv::v_abs(d), min_cos);
+    cv::v_store(area + j, pa * z * z / cos_inc);
+    cv::v_store(h + j, ax * x + (ay * y + az * z));
+    cv::v_store(v + j, ux * x + (uy * y + uz * z));
+  }
+#endif
+  for (; j < n; ++j) {
+    const float x = p[3 * j], y = p[3 * j + 1], z = p[3 * j + 2];
+    const float s = std::sqrt(x * x + (y * y + z * z));
+    const float cos_inc = std::max(0.2f, std::abs(dot(normal, x / s, y / s, z / s)));
+    area[j] = pixel_area * z * z / cos_inc;
+    h[j] = dot(along, x, y, z);
+    v[j] = dot(up, x, y, z);
+  }
+}
+
 // Within `roi`, the connected pieces of `inliers` (8-connected; none reach outside the roi)
 // that are larger than a group of people could be are set in `wall_mask`; returns the
 // pixels newly set. Only large connected pieces of the plane are wall: people at a common
@@ -207,22 +248,36 @@ int markWallPieces(const cv::Mat& points, const cv::Mat& inliers, const cv::Rect
   // positive areas, running extremes): the rest of a wall's pixels need not be measured,
   // and most pixels belong to walls.
   std::vector<uchar> is_wall(n, 0);
+  std::vector<float> run_area(static_cast<size_t>(roi.width)), run_h(run_area.size()),
+      run_v(run_area.size());
   for (int r = roi.y; r < roi.br().y; ++r) {
-    const cv::Vec3f* row = points.ptr<cv::Vec3f>(r);
+    const float* row = points.ptr<float>(r);
     const int* l = cc.ptr<int>(r - roi.y);
-    for (int c = roi.x; c < roi.br().x; ++c) {
-      const int k = l[c - roi.x];
+    // By runs of one piece along the row: the run's terms four at a time, then summed in
+    // order in locals until the piece is wall.
+    for (int c = 0, end = 0; c < roi.width; c = end) {
+      const int k = l[c];
+      for (end = c + 1; end < roi.width && l[end] == k;) ++end;
       if (!k || is_wall[k]) continue;
-      const Eigen::Vector3f p(row[c][0], row[c][1], row[c][2]);
-      const float cos_inc = std::max(0.2f, std::abs(pl.normal.dot(p.normalized())));
-      area[k] += pixel_area * p.z() * p.z() / cos_inc;
-      const float h = along.dot(p), v = up.dot(p);
-      lo_h[k] = std::min(lo_h[k], h);
-      hi_h[k] = std::max(hi_h[k], h);
-      lo_v[k] = std::min(lo_v[k], v);
-      hi_v[k] = std::max(hi_v[k], v);
-      is_wall[k] = area[k] >= params.min_area || hi_h[k] - lo_h[k] >= params.min_width ||
-                   hi_v[k] - lo_v[k] >= params.min_height;
+      const int len = end - c;
+      wallTerms(row + 3 * (roi.x + c), len, pl.normal, along, up, pixel_area, run_area.data(),
+                run_h.data(), run_v.data());
+      float a = area[k], h0 = lo_h[k], h1 = hi_h[k], v0 = lo_v[k], v1 = hi_v[k];
+      bool wall = false;
+      for (int j = 0; j < len && !wall; ++j) {
+        a += run_area[j];
+        h0 = std::min(h0, run_h[j]);
+        h1 = std::max(h1, run_h[j]);
+        v0 = std::min(v0, run_v[j]);
+        v1 = std::max(v1, run_v[j]);
+        wall = a >= params.min_area || h1 - h0 >= params.min_width || v1 - v0 >= params.min_height;
+      }
+      area[k] = a;
+      lo_h[k] = h0;
+      hi_h[k] = h1;
+      lo_v[k] = v0;
+      hi_v[k] = v1;
+      is_wall[k] = wall;
     }
   }
   std::vector<int> walls;
