@@ -92,11 +92,15 @@ void unite(std::vector<int>& parent, int a, int b) {
 // unites with each run above it once, not once per pixel. The sets are those of joining
 // pixel by pixel, and every parent is at or before its pixel, so each set's root is its
 // first pixel in scan order, as segmentRobust's numbering needs. `parent` is written for
-// kept pixels only.
+// kept pixels only; `runs` gets each run's first pixel and length, in scan order. A run's
+// first pixel's parent is the first pixel of a run too (unite links roots, and findRoot
+// shortens paths to ancestors).
 void growRegions(const cv::Mat& pts, const cv::Mat& keep, const RobustSegmentationParams& rp,
-                 RegionRowScratch& rs, std::vector<int>& parent) {
+                 RegionRowScratch& rs, std::vector<int>& parent,
+                 std::vector<std::pair<int, int>>& runs) {
   const int rows = pts.rows, cols = pts.cols;
   parent.resize(static_cast<size_t>(rows) * cols);
+  runs.clear();
   rs.resize(cols);
   const float edge_k = rp.edge_k, edge_c = rp.edge_c;
   const auto close = [edge_k, edge_c](float za, float zb) {
@@ -147,12 +151,15 @@ void growRegions(const cv::Mat& pts, const cv::Mat& keep, const RobustSegmentati
       if (c > 0 && k[c - 1]) {
         if (join_left[c]) {
           parent[i] = start;
+          ++runs.back().second;
         } else {
           start = parent[i] = i;
+          runs.emplace_back(i, 1);
           united_up = -1;
         }
       } else {
         start = parent[i] = i;
+        runs.emplace_back(i, 1);
         united_up = -1;
         if (gap > 0) {
           const int cl = bridgeLeft(r, c);
@@ -213,46 +220,37 @@ void segmentRobust(const SegmentationParams& params, SegmentationResult& out) {
   keep.setTo(0, wall);
 
   std::vector<int>& parent = out.scratch.union_find;
-  growRegions(pts, keep, rp, out.scratch.rows, parent);
-  const int rows = pts.rows;
+  std::vector<std::pair<int, int>>& runs = out.scratch.runs;
+  growRegions(pts, keep, rp, out.scratch.rows, parent, runs);
   if (!out.labels.isContinuous()) out.labels.release();  // a view handed in: not reused
   out.labels.create(pts.size(), CV_32SC1);  // continuous: pixel i is labels[i]
   int* labels = out.labels.ptr<int>(0);
   // Roots are the smallest index of their set, so a region's root is its first pixel in
   // scan order: numbering the roots as they come numbers the regions 1..n in root order.
-  // Every pixel's parent is in its set and never after it (unite and findRoot only point to
-  // smaller indices), so it is numbered already: a pixel takes its parent's number.
-  // The pixels per region are counted here too, for compactLabels: by runs of one number,
-  // as an increment per pixel of the same counter waits for the one before.
+  // A run's first pixel's parent is in its set and never after it, so it is numbered
+  // already: the run takes its number. The pixels per region are counted here too, for
+  // compactLabels.
   std::vector<int>& count = out.scratch.region_pixels;
   count.assign(1, 0);
   const int* const par = parent.data();
-  int run_label = 0, run_pixels = 0;
-  for (int r = 0; r < rows; ++r) {
-    const uchar* k = keep.ptr<uchar>(r);
-    for (int c = 0; c < cols; ++c) {
-      const int i = r * cols + c;
-      int label = 0;
-      if (k[c]) {
-        const int up = par[i];
-        if (up == i) {
-          label = static_cast<int>(count.size());
-          count.push_back(0);
-        } else {
-          label = labels[up];
-        }
-      }
-      labels[i] = label;
-      if (label == run_label) {
-        ++run_pixels;
-      } else {
-        count[run_label] += run_pixels;
-        run_label = label;
-        run_pixels = 1;
-      }
+  int next = 0;  // the first pixel not numbered yet
+  for (const auto& [first, length] : runs) {
+    std::fill(labels + next, labels + first, 0);
+    count[0] += first - next;
+    int label;
+    if (par[first] == first) {
+      label = static_cast<int>(count.size());
+      count.push_back(0);
+    } else {
+      label = labels[par[first]];
     }
+    std::fill(labels + first, labels + first + length, label);
+    count[label] += length;
+    next = first + length;
   }
-  count[run_label] += run_pixels;
+  const int total = pts.rows * pts.cols;
+  std::fill(labels + next, labels + total, 0);
+  count[0] += total - next;
   out.num_regions = compactLabels(out.labels, count, params.min_region_pixels);
 }
 

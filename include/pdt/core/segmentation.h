@@ -11,6 +11,7 @@
 
 #include <cstdint>
 #include <optional>
+#include <utility>
 #include <vector>
 
 #include "pdt/core/camera.h"
@@ -88,6 +89,7 @@ struct RegionRowScratch {
 struct SegmentationScratch {
   std::vector<int> union_find;  // region growing's parent per pixel
   RegionRowScratch rows;
+  std::vector<std::pair<int, int>> runs;  // region growing's runs: first pixel, length
   std::vector<int> region_pixels;  // pixels per region as region growing numbers them
   cv::Mat keep, wall;           // candidate and wall masks
   WallScratch walls;
