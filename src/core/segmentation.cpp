@@ -85,6 +85,21 @@ void unite(std::vector<int>& parent, int a, int b) {
   if (a != b) parent[std::max(a, b)] = std::min(a, b);
 }
 
+// The new number of each label 0..count.size()-1 (count[k] pixels): 1..regions by
+// decreasing size, ties in label order; 0 for label 0 and for regions under min_pixels.
+std::vector<int> regionsBySize(const std::vector<int>& count, int min_pixels, int& regions) {
+  const int max_label = static_cast<int>(count.size()) - 1;
+  std::vector<int> big;
+  for (int k = 1; k <= max_label; ++k) {
+    if (count[k] >= min_pixels) big.push_back(k);
+  }
+  std::stable_sort(big.begin(), big.end(), [&](int a, int b) { return count[a] > count[b]; });
+  std::vector<int> remap(count.size(), 0);
+  for (size_t i = 0; i < big.size(); ++i) remap[big[i]] = static_cast<int>(i) + 1;
+  regions = static_cast<int>(big.size());
+  return remap;
+}
+
 // Region growing: union-find over 4-neighbours, where two kept neighbours join if their
 // depths are within edge_k * sigma_z + edge_c (and across up to bridge_invalid pixels
 // without depth). The row's depth tests run first, without branches so that they vectorise;
@@ -226,32 +241,32 @@ void segmentRobust(const SegmentationParams& params, SegmentationResult& out) {
   out.labels.create(pts.size(), CV_32SC1);  // continuous: pixel i is labels[i]
   int* labels = out.labels.ptr<int>(0);
   // Roots are the smallest index of their set, so a region's root is its first pixel in
-  // scan order: numbering the roots as they come numbers the regions 1..n in root order.
-  // A run's first pixel's parent is in its set and never after it, so it is numbered
-  // already: the run takes its number. The pixels per region are counted here too, for
-  // compactLabels.
+  // scan order: numbering the roots as they come numbers the regions in root order. A run's
+  // first pixel's parent is the first pixel of an earlier run of its set (or itself), so it
+  // is numbered already: the run takes its number, kept at the run's first pixel until the
+  // regions are renumbered by size. The pixels per region are counted on the way.
   std::vector<int>& count = out.scratch.region_pixels;
   count.assign(1, 0);
   const int* const par = parent.data();
-  int next = 0;  // the first pixel not numbered yet
   for (const auto& [first, length] : runs) {
-    std::fill(labels + next, labels + first, 0);
-    count[0] += first - next;
-    int label;
     if (par[first] == first) {
-      label = static_cast<int>(count.size());
+      labels[first] = static_cast<int>(count.size());
       count.push_back(0);
     } else {
-      label = labels[par[first]];
+      labels[first] = labels[par[first]];
     }
-    std::fill(labels + first, labels + first + length, label);
-    count[label] += length;
+    count[labels[first]] += length;
+  }
+  int regions = 0;
+  const std::vector<int> remap = regionsBySize(count, params.min_region_pixels, regions);
+  int next = 0;  // the first pixel not labelled yet
+  for (const auto& [first, length] : runs) {
+    std::fill(labels + next, labels + first, 0);
+    std::fill(labels + first, labels + first + length, remap[labels[first]]);
     next = first + length;
   }
-  const int total = pts.rows * pts.cols;
-  std::fill(labels + next, labels + total, 0);
-  count[0] += total - next;
-  out.num_regions = compactLabels(out.labels, count, params.min_region_pixels);
+  std::fill(labels + next, labels + static_cast<ptrdiff_t>(pts.rows) * pts.cols, 0);
+  out.num_regions = regions;
 }
 
 }  // namespace
@@ -266,19 +281,13 @@ int compactLabels(cv::Mat& labels, int max_label, int min_pixels) {
 }
 
 int compactLabels(cv::Mat& labels, const std::vector<int>& count, int min_pixels) {
-  const int max_label = static_cast<int>(count.size()) - 1;
-  std::vector<int> big;
-  for (int k = 1; k <= max_label; ++k) {
-    if (count[k] >= min_pixels) big.push_back(k);
-  }
-  std::stable_sort(big.begin(), big.end(), [&](int a, int b) { return count[a] > count[b]; });
-  std::vector<int> remap(count.size(), 0);
-  for (size_t i = 0; i < big.size(); ++i) remap[big[i]] = static_cast<int>(i) + 1;
+  int regions = 0;
+  const std::vector<int> remap = regionsBySize(count, min_pixels, regions);
   for (int r = 0; r < labels.rows; ++r) {
     int* l = labels.ptr<int>(r);
     for (int c = 0; c < labels.cols; ++c) l[c] = remap[l[c]];
   }
-  return static_cast<int>(big.size());
+  return regions;
 }
 
 int workingStride(const SegmentationParams& params, int width) {
