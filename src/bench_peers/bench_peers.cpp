@@ -1,7 +1,8 @@
 // The peers benchmark's timing half (scripts/bench_peers.py writes the frame list, pins this
 // to one core and scores the output): on the same RGB-D frames, in one run,
 //   pdt          the shipped pipeline (config/*.yaml, the configured mounting as the prior,
-//                as pdt_offline uses it when a bag has no tf), Haar synchronous;
+//                as pdt_offline uses it when a bag has no tf), Haar synchronous, results of
+//                unchanged windows not reused (each run of a frame is timed as new);
 //   pcl_gbpd     PCL's GroundBasedPeopleDetectionApp with its HOG SVM, the floor as PCL's
 //                test gives it (five_people only) ...
 //   pcl_gbpd_ransac  ... and the floor estimated by RANSAC on the cloud;
@@ -194,6 +195,11 @@ int main(int argc, char** argv) {
     const std::vector<Frame> frames = readFrames(argv[1]);
     pdt::PipelineConfig cfg = pdt::loadPipelineConfig(config);
     cfg.detector.haar.asynchronous = false;  // its cost is reported as ms_haar
+    // Each frame is given `runs` times: with the reuse of unchanged windows' results (HOG and
+    // Haar), every run after the first would be a repeat of a still scene, and none of the
+    // peers has that. Each run is timed as a new picture.
+    cfg.detector.hog_reuse.max_grey_step = 0.0;
+    cfg.detector.haar.reuse_max_grey_step = 0.0;
     const std::optional<Eigen::Isometry3f> prior =
         cfg.camera.mounting_source == "none" ? std::nullopt
                                              : std::optional<Eigen::Isometry3f>(cfg.camera.mounting());

@@ -38,6 +38,10 @@ Samples sampleBlob(const cv::Mat& depth, const CameraIntrinsics& k, const BlobAx
   Samples out;
   const cv::Rect box = blob.bbox & cv::Rect(0, 0, depth.cols, depth.rows);
   const float zlo = blob.depth_min - 0.05f, zhi = blob.depth_max + 0.05f;
+  const size_t at_most = static_cast<size_t>((box.width + s - 1) / s) * ((box.height + s - 1) / s);
+  out.up.reserve(at_most);
+  out.across.reserve(at_most);
+  out.px.reserve(at_most);
   for (int v = box.y; v < box.y + box.height; v += s) {
     const float* row = depth.ptr<float>(v);
     for (int u = box.x; u < box.x + box.width; u += s) {

@@ -230,10 +230,9 @@ void wallTerms(const float* p, int n, const Eigen::Vector3f& normal, const Eigen
 }
 
 // Within `roi`, the connected pieces of `inliers` (8-connected; none reach outside the roi)
-// that are larger than a group of people could be are set in `wall_mask`; returns the
-// pixels newly set. Only large connected pieces of the plane are wall: people at a common
+// that are larger than a group of people could be are set in `wall_mask`. Only large connected pieces of the plane are wall: people at a common
 // depth can share a plane's inlier band, but only as scattered strips.
-int markWallPieces(const cv::Mat& points, const cv::Mat& inliers, const cv::Rect& roi,
+void markWallPieces(const cv::Mat& points, const cv::Mat& inliers, const cv::Rect& roi,
                    const FloorPlane& pl, const Eigen::Vector3f& up, float pixel_area,
                    const WallParams& params, cv::Mat& components, cv::Mat& piece,
                    cv::Mat& wall_mask) {
@@ -285,7 +284,6 @@ int markWallPieces(const cv::Mat& points, const cv::Mat& inliers, const cv::Rect
     if (is_wall[k]) walls.push_back(k);
   }
   cv::Mat out = wall_mask(roi);
-  const int before = cv::countNonZero(out);
   if (walls.size() <= kWallPiecesByCompare) {
     // A plane has one or a few wall pieces: a vectorised label comparison per piece costs
     // less than a table lookup per pixel.
@@ -305,7 +303,6 @@ int markWallPieces(const cv::Mat& points, const cv::Mat& inliers, const cv::Rect
       for (int c = 0; c < roi.width; ++c) o[c] |= wall_of[l[c]];
     }
   }
-  return cv::countNonZero(out) - before;  // the mask only gains pixels
 }
 
 }  // namespace
@@ -367,14 +364,13 @@ int findWalls(const cv::Mat& points, const cv::Mat& candidates, const Eigen::Vec
       c1[i] = std::max(c1[i], static_cast<int>(static_cast<const uchar*>(last) - m));
     }
   }
-  int total = 0;
   for (size_t i = 0; i < planes.size(); ++i) {
     if (r1[i] < 0) continue;
     const cv::Rect box(c0[i], r0[i], c1[i] - c0[i] + 1, r1[i] - r0[i] + 1);
-    total += markWallPieces(points, inliers[i], box, planes[i], up, pixel_area, params,
-                            scratch.components, scratch.piece, wall_mask);
+    markWallPieces(points, inliers[i], box, planes[i], up, pixel_area, params,
+                   scratch.components, scratch.piece, wall_mask);
   }
-  return total;
+  return cv::countNonZero(wall_mask);
 }
 
 }  // namespace pdt
