@@ -14,6 +14,7 @@
 //     in depth differ by far more than that (3 sigma = 4 cm at 3 m) and split there.
 #include "pdt/core/segmentation.h"
 
+#include <opencv2/core/hal/intrin.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
@@ -54,8 +55,8 @@ void buildPoints(const cv::Mat& depth, const CameraIntrinsics& K, int s, cv::Mat
     float* o = points.ptr<float>(r);
     const float y_per_z = (r * s - K.cy) / K.fy;
     const int* l = only_labelled ? only_labelled->ptr<int>(r) : nullptr;
-    // The label test is hoisted out of the plain case's loop. (GCC still branches on the
-    // depth comparisons here; writing them as selects did not vectorise this loop.)
+    // The label test is hoisted out of the plain case's loop. (GCC does not vectorise put()'s
+    // loop, even written with selects; the stride-2 path below does it by hand.)
     const auto put = [&](int c, float z) {
       const bool valid = (z > 0.0f) & (z < inf);  // std::isfinite(z) && z > 0
       const float x = xz[c] * z, y = y_per_z * z;
@@ -65,9 +66,27 @@ void buildPoints(const cv::Mat& depth, const CameraIntrinsics& K, int s, cv::Mat
     };
     if (l) {
       for (int c = 0; c < cols; ++c) put(c, l[c] <= 0 ? nan : d[c * s]);
-    } else {
-      for (int c = 0; c < cols; ++c) put(c, d[c * s]);
+      continue;
     }
+    int c = 0;
+#if CV_SIMD128
+    if (s == 2) {
+      // Four points at a time (the shipped stride): every other depth pixel by a
+      // deinterleaving load, the same products as put(), NaN where put() writes it.
+      const cv::v_float32x4 zero = cv::v_setzero_f32(), vinf = cv::v_setall_f32(inf),
+                            vnan = cv::v_setall_f32(nan), yz = cv::v_setall_f32(y_per_z);
+      const int full_pairs = (depth.cols / 2);  // columns c with d[2c + 1] inside the row
+      for (; c + 4 <= cols && c + 4 <= full_pairs; c += 4) {
+        cv::v_float32x4 z, skipped;
+        cv::v_load_deinterleave(d + 2 * c, z, skipped);
+        const cv::v_float32x4 valid = (z > zero) & (z < vinf);
+        const cv::v_float32x4 x = cv::v_load(xz + c) * z, y = yz * z;
+        cv::v_store_interleave(o + 3 * c, cv::v_select(valid, x, vnan),
+                               cv::v_select(valid, y, vnan), cv::v_select(valid, z, vnan));
+      }
+    }
+#endif
+    for (; c < cols; ++c) put(c, d[c * s]);
   }
 }
 

@@ -308,4 +308,42 @@ TEST(SegmentationSynthetic, RegionGrowingMatchesPixelByPixel) {
   }
 }
 
+// The working points are the depth back-projected through the camera at the working stride,
+// NaN where the depth is not a positive finite number: the vectorised path of the shipped
+// stride gives the same floats as the per-pixel formula, at the row's tail and for an odd
+// image width too.
+TEST(SegmentationInput, WorkingPointsAreTheBackProjectedDepth) {
+  const pdt::SegmentationParams shipped = pdt_test::shippedConfig().detector.segmentation;
+  cv::RNG rng(3);
+  for (const int width : {640, 641, 645}) {
+    cv::Mat depth(480, width, CV_32FC1);
+    const float specials[] = {0.0f, -1.0f, std::numeric_limits<float>::quiet_NaN(),
+                              std::numeric_limits<float>::infinity()};
+    for (int r = 0; r < depth.rows; ++r) {
+      for (int c = 0; c < depth.cols; ++c) {
+        depth.at<float>(r, c) =
+            rng.uniform(0, 10) == 0 ? specials[rng.uniform(0, 4)] : rng.uniform(0.3f, 9.0f);
+      }
+    }
+    pdt::SegmentationResult seg;
+    pdt::segmentDepth(depth, kK, shipped, std::nullopt, seg);
+    const int s = seg.downsample;
+    ASSERT_EQ(s, 2);
+    int mismatches = 0;
+    for (int r = 0; r < seg.points.rows; ++r) {
+      for (int c = 0; c < seg.points.cols; ++c) {
+        const float z = depth.at<float>(r * s, c * s);
+        const cv::Vec3f p = seg.points.at<cv::Vec3f>(r, c);
+        if (!(z > 0.0f && std::isfinite(z))) {
+          mismatches += !(std::isnan(p[0]) && std::isnan(p[1]) && std::isnan(p[2]));
+          continue;
+        }
+        const float x = (c * s - kK.cx) / kK.fx * z, y = (r * s - kK.cy) / kK.fy * z;
+        mismatches += !(p[0] == x && p[1] == y && p[2] == z);
+      }
+    }
+    EXPECT_EQ(mismatches, 0) << "width " << width;
+  }
+}
+
 }  // namespace
