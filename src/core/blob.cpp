@@ -5,6 +5,8 @@
 #include <cmath>
 #include <limits>
 
+#include "pdt/core/label_runs.h"
+
 namespace pdt {
 
 namespace {
@@ -106,7 +108,7 @@ std::vector<Blob> extractBlobs(const SegmentationResult& seg, const std::vector<
     // kept in locals over the run (added in the same order as pixel by pixel).
     for (int c = 0, end = 0; c < cols; c = end) {
       const int k = l[c];
-      for (end = c + 1; end < cols && l[end] == k;) ++end;
+      end = runEnd(l, c + 1, cols, k);
       if (k <= 0 || k > n || !wanted[k]) continue;
       Accumulator& a = acc[k];
       a.umin = std::min(a.umin, c);

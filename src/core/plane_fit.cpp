@@ -9,6 +9,8 @@
 #include <cstring>
 #include <random>
 
+#include "pdt/core/label_runs.h"
+
 namespace pdt {
 
 namespace {
@@ -256,7 +258,7 @@ void markWallPieces(const cv::Mat& points, const cv::Mat& inliers, const cv::Rec
     // order in locals until the piece is wall.
     for (int c = 0, end = 0; c < roi.width; c = end) {
       const int k = l[c];
-      for (end = c + 1; end < roi.width && l[end] == k;) ++end;
+      end = runEnd(l, c + 1, roi.width, k);
       if (!k || is_wall[k]) continue;
       const int len = end - c;
       wallTerms(row + 3 * (roi.x + c), len, pl.normal, along, up, pixel_area, run_area.data(),
