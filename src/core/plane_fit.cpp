@@ -232,8 +232,9 @@ void wallTerms(const float* p, int n, const Eigen::Vector3f& normal, const Eigen
 }
 
 // Within `roi`, the connected pieces of `inliers` (8-connected; none reach outside the roi)
-// that are larger than a group of people could be are set in `wall_mask`. Only large connected pieces of the plane are wall: people at a common
-// depth can share a plane's inlier band, but only as scattered strips.
+// that are larger than a group of people could be are set in `wall_mask`. Only large
+// connected pieces of the plane are wall: people at a common depth can share a plane's
+// inlier band, but only as scattered strips.
 void markWallPieces(const cv::Mat& points, const cv::Mat& inliers, const cv::Rect& roi,
                    const FloorPlane& pl, const Eigen::Vector3f& up, float pixel_area,
                    const WallParams& params, cv::Mat& components, cv::Mat& piece,

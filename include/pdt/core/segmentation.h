@@ -65,11 +65,6 @@ struct SegmentationParams {
 // The stride segmentDepth uses for an image `width` columns wide (see working_width).
 int workingStride(const SegmentationParams& params, int width);
 
-// Per-frame working images of the robust mode, kept in the result so that a caller that
-// segments every frame reuses them. Allocated afresh, each is a working image's worth of
-// memory that glibc may return to the kernel and fault in, zeroed, on the next frame:
-// whether it does depends on the allocator's state (pdt_offline shows no extra page faults;
-// a small benchmark process did), so the buffers do not leave it to chance.
 // Region growing's per-row arrays (segmentation.cpp growRegions), one working row each.
 struct RegionRowScratch {
   std::vector<float> z, z_up;               // this row's and the row above's depth
@@ -86,6 +81,11 @@ struct RegionRowScratch {
   }
 };
 
+// Per-frame working images of the robust mode, kept in the result so that a caller that
+// segments every frame reuses them. Allocated afresh, each is a working image's worth of
+// memory that glibc may return to the kernel and fault in, zeroed, on the next frame:
+// whether it does depends on the allocator's state (pdt_offline shows no extra page faults;
+// a small benchmark process did), so the buffers do not leave it to chance.
 struct SegmentationScratch {
   std::vector<int> union_find;  // region growing's parent per pixel
   RegionRowScratch rows;
