@@ -6,28 +6,20 @@
 #include <limits>
 
 #include "pdt/core/label_runs.h"
+#include "pdt/core/tail_ranks.h"
 
 namespace pdt {
 
 namespace {
 
-size_t quantileRank(size_t n, float q) {
-  return std::min(n - 1, static_cast<size_t>(q * (n - 1) + 0.5f));
-}
-
-// The q-th quantiles (0..1, ascending) by partial sorts; `v` is reordered. After selecting
-// rank k, every element past k is >= v[k], so the next, higher rank is selected among those
-// only: the same values as independent selections over all of `v`, at less cost.
+// The q-th quantiles (0..1, ascending); `v` is reordered.
 template <size_t N>
-std::array<float, N> quantiles(std::vector<float>& v, const std::array<float, N>& q) {
+std::array<float, N> quantiles(std::vector<float>& v, const std::array<float, N>& q,
+                               std::vector<float>& lo, std::vector<float>& hi) {
+  std::array<size_t, N> ranks{};
+  for (size_t i = 0; i < N; ++i) ranks[i] = quantileRank(v.size(), q[i]);
   std::array<float, N> out{};
-  auto from = v.begin();
-  for (size_t i = 0; i < N; ++i) {
-    const auto at = v.begin() + static_cast<long>(quantileRank(v.size(), q[i]));
-    std::nth_element(from, at, v.end());
-    out[i] = *at;
-    from = at;
-  }
+  selectRanks(v, ranks.data(), N, out.data(), lo, hi);
   return out;
 }
 
@@ -124,8 +116,17 @@ std::vector<Blob> extractBlobs(const SegmentationResult& seg, const std::vector<
         area += px_area * p.z() * p.z();
         zmin = std::min(zmin, p.z());
         zmax = std::max(zmax, p.z());
-        a.up.push_back(ax.up.dot(p) + ax.offset);
-        a.across.push_back(ax.across.dot(p));
+      }
+      // Grown once per run, and written apart from the sums' chain of additions.
+      const size_t base = a.up.size(), len = static_cast<size_t>(end - c);
+      a.up.resize(base + len);
+      a.across.resize(base + len);
+      float* up = a.up.data() + base;
+      float* across = a.across.data() + base;
+      for (int j = c; j < end; ++j, ++up, ++across) {
+        const Eigen::Vector3f p(row[j][0], row[j][1], row[j][2]);
+        *up = ax.up.dot(p) + ax.offset;
+        *across = ax.across.dot(p);
       }
       a.sum = sum;
       a.area = area;
@@ -135,6 +136,7 @@ std::vector<Blob> extractBlobs(const SegmentationResult& seg, const std::vector<
   }
   std::vector<Blob> blobs;
   const float nan = std::numeric_limits<float>::quiet_NaN();
+  std::vector<float> lo, hi;  // selection scratch, shared by the blobs
   for (int k = 1; k <= n; ++k) {
     Accumulator& a = acc[k];
     if (a.up.empty()) continue;
@@ -148,10 +150,10 @@ std::vector<Blob> extractBlobs(const SegmentationResult& seg, const std::vector<
     b.centroid = (a.sum / static_cast<double>(a.up.size())).cast<float>();
     // 1 % trimmed on each side: robust to the few flying pixels the region growing lets
     // through, and within 2 % of the true extent of a uniformly covered surface.
-    const std::array<float, 2> across = quantiles<2>(a.across, {0.01f, 0.99f});
+    const std::array<float, 2> across = quantiles<2>(a.across, {0.01f, 0.99f}, lo, hi);
     b.width = across[1] - across[0];
     // The head is a small share of a body's pixels: trim the top less.
-    const std::array<float, 3> up = quantiles<3>(a.up, {0.01f, 0.99f, 0.998f});
+    const std::array<float, 3> up = quantiles<3>(a.up, {0.01f, 0.99f, 0.998f}, lo, hi);
     const float lo = up[0];
     b.height = up[1] - lo;
     b.top_height = ax.has_floor ? up[2] : nan;
