@@ -237,12 +237,12 @@ void wallTerms(const float* p, int n, const Eigen::Vector3f& normal, const Eigen
 // inlier band, but only as scattered strips.
 void markWallPieces(const cv::Mat& points, const cv::Mat& inliers, const cv::Rect& roi,
                    const FloorPlane& pl, const Eigen::Vector3f& up, float pixel_area,
-                   const WallParams& params, cv::Mat& components, cv::Mat& piece,
-                   cv::Mat& wall_mask) {
-  // A view into the reused full-size buffer: connectedComponents' create() keeps it.
+                   const WallParams& params, cv::Mat& components,
+                   MaskComponentsScratch& component_runs, cv::Mat& piece, cv::Mat& wall_mask) {
+  // A view into the reused full-size buffer: maskComponents' create() keeps it.
   components.create(points.size(), CV_32SC1);
   cv::Mat cc = components(roi);
-  const int n = cv::connectedComponents(inliers(roi), cc, 8, CV_32S);
+  const int n = maskComponents(inliers(roi), cc, component_runs);
   const Eigen::Vector3f along = pl.normal.cross(up).normalized();
   std::vector<float> area(n, 0.0f), lo_h(n, 1e9f), hi_h(n, -1e9f), lo_v(n, 1e9f),
       hi_v(n, -1e9f);
@@ -371,7 +371,7 @@ int findWalls(const cv::Mat& points, const cv::Mat& candidates, const Eigen::Vec
     if (r1[i] < 0) continue;
     const cv::Rect box(c0[i], r0[i], c1[i] - c0[i] + 1, r1[i] - r0[i] + 1);
     markWallPieces(points, inliers[i], box, planes[i], up, pixel_area, params,
-                   scratch.components, scratch.piece, wall_mask);
+                   scratch.components, scratch.component_runs, scratch.piece, wall_mask);
   }
   return cv::countNonZero(wall_mask);
 }

@@ -24,6 +24,8 @@
 #include <stdexcept>
 #include <vector>
 
+#include "pdt/core/union_find.h"
+
 namespace pdt {
 
 namespace {
@@ -88,20 +90,6 @@ void buildPoints(const cv::Mat& depth, const CameraIntrinsics& K, int s, cv::Mat
 #endif
     for (; c < cols; ++c) put(c, d[c * s]);
   }
-}
-
-int findRoot(std::vector<int>& parent, int i) {
-  while (parent[i] != i) {
-    parent[i] = parent[parent[i]];
-    i = parent[i];
-  }
-  return i;
-}
-
-void unite(std::vector<int>& parent, int a, int b) {
-  a = findRoot(parent, a);
-  b = findRoot(parent, b);
-  if (a != b) parent[std::max(a, b)] = std::min(a, b);
 }
 
 // The new number of each label 0..count.size()-1 (count[k] pixels): 1..regions by

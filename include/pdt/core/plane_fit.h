@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "pdt/core/camera.h"
+#include "pdt/core/mask_components.h"
 
 namespace pdt {
 
@@ -123,6 +124,7 @@ int findWalls(const cv::Mat& points, const cv::Mat& candidates, const Eigen::Vec
 struct WallScratch {
   std::vector<cv::Mat> inliers;  // one inlier mask per plane
   cv::Mat components;            // connected-component labels
+  MaskComponentsScratch component_runs;
   cv::Mat piece;                 // one wall piece's mask
 };
 
