@@ -136,7 +136,7 @@ std::vector<Blob> extractBlobs(const SegmentationResult& seg, const std::vector<
   }
   std::vector<Blob> blobs;
   const float nan = std::numeric_limits<float>::quiet_NaN();
-  std::vector<float> lo, hi;  // selection scratch, shared by the blobs
+  std::vector<float> tail_lo, tail_hi;  // selection scratch, shared by the blobs
   for (int k = 1; k <= n; ++k) {
     Accumulator& a = acc[k];
     if (a.up.empty()) continue;
@@ -150,10 +150,12 @@ std::vector<Blob> extractBlobs(const SegmentationResult& seg, const std::vector<
     b.centroid = (a.sum / static_cast<double>(a.up.size())).cast<float>();
     // 1 % trimmed on each side: robust to the few flying pixels the region growing lets
     // through, and within 2 % of the true extent of a uniformly covered surface.
-    const std::array<float, 2> across = quantiles<2>(a.across, {0.01f, 0.99f}, lo, hi);
+    const std::array<float, 2> across =
+        quantiles<2>(a.across, {0.01f, 0.99f}, tail_lo, tail_hi);
     b.width = across[1] - across[0];
     // The head is a small share of a body's pixels: trim the top less.
-    const std::array<float, 3> up = quantiles<3>(a.up, {0.01f, 0.99f, 0.998f}, lo, hi);
+    const std::array<float, 3> up =
+        quantiles<3>(a.up, {0.01f, 0.99f, 0.998f}, tail_lo, tail_hi);
     const float lo = up[0];
     b.height = up[1] - lo;
     b.top_height = ax.has_floor ? up[2] : nan;
