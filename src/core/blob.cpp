@@ -12,7 +12,7 @@ namespace pdt {
 
 namespace {
 
-// The q-th quantiles (0..1, ascending); `v` is reordered.
+// The q-th quantiles (0..1, ascending); `v` may be reordered.
 template <size_t N>
 std::array<float, N> quantiles(std::vector<float>& v, const std::array<float, N>& q,
                                std::vector<float>& lo, std::vector<float>& hi) {

@@ -35,7 +35,7 @@ std::vector<std::vector<float>> dataSets(size_t n, cv::RNG& rng) {
     scan[i] = 1.8f - 0.01f * static_cast<float>(i / cols) +
               0.002f * static_cast<float>(i % cols) + rng.gaussian(0.003);
     ties[i] = static_cast<float>(rng.uniform(0, 5));
-    // Every 16th value (what the sample reads) in the middle, the rest at both ends.
+    // Every 16th value in the middle (the sample reads every 32nd), the rest at both ends.
     misjudged[i] = i % 16 == 0 ? 0.0f : (i % 2 ? -1.0f : 1.0f) * rng.uniform(1.0f, 2.0f);
   }
   std::vector<float> ascending = uniform, descending = uniform;
