@@ -211,6 +211,13 @@ min_head_top: 1.0
 # above; measured on synthetic sequences with the floor fit off and a wrong prior).
 unverified_floor_retry: true
 unverified_floor_margin: 0.5
+# When the Haar fallback runs: frame (default, the paper's reading of "only when HOG finds
+# nothing": only in frames where HOG found nobody) or blob (in every frame, on the regions
+# below: the blobs HOG turned down and the rejected blobs that may hide a person, so that a
+# second person HOG misses is looked at while HOG finds a first one). Measured (README,
+# "Haar gate"): blob finds no person more, on the SYNTHETIC eval split or on the REAL
+# frames, and adds false positives and cascade time, so frame is shipped.
+haar_gate: frame
 # Haar regions: bbox padding per side, fraction of the bbox (default 0.2); farthest region,
 # metres (default 4.5); at most this many regions, nearest first (default 4).
 haar_region_pad: 0.2

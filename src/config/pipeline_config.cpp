@@ -246,6 +246,12 @@ PersonDetectorParams loadPersonDetectorParams(const ParamReader& r) {
   r.get("emit_depth_only", p.emit_depth_only);
   r.get("default_person_height", p.default_person_height);
   r.get("max_person_height", p.max_person_height);
+  std::string haar_gate = p.haar_gate == HaarGate::kBlob ? "blob" : "frame";
+  r.get("haar_gate", haar_gate);
+  if (haar_gate != "frame" && haar_gate != "blob") {
+    throw std::invalid_argument("haar_gate must be frame or blob, not '" + haar_gate + "'");
+  }
+  p.haar_gate = haar_gate == "blob" ? HaarGate::kBlob : HaarGate::kFrame;
   r.get("haar_region_pad", p.haar_region_pad);
   r.get("haar_max_depth", p.haar_max_depth);
   r.get("haar_max_regions", p.haar_max_regions);

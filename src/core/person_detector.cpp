@@ -255,8 +255,9 @@ std::vector<cv::Rect> PersonDetector::haarRegions(const PersonDetectionResult& r
 void PersonDetector::haarLayer(const cv::Mat& bgr, const cv::Mat& depth,
                                const CameraIntrinsics& k, uint64_t frame_id, double stamp,
                                std::vector<PersonDetection>& found, PersonDetectionResult& out) {
-  const bool hog_found = !found.empty();
-  if (!hog_found) {
+  // Under kFrame a frame where HOG found somebody neither asks for nor uses a cascade run.
+  const bool skip = params_.haar_gate == HaarGate::kFrame && !found.empty();
+  if (!skip) {
     const std::vector<cv::Rect> regions = haarRegions(out);
     if (!regions.empty()) {
       haar_->submit(makeHaarRequest(frame_id, bgr, regions, stamp));
@@ -265,7 +266,7 @@ void PersonDetector::haarLayer(const cv::Mat& bgr, const cv::Mat& depth,
   }
   // Polled every frame so that a stale result never outlives the frame it was for.
   const auto res = haar_->pollFresh(frame_id, stamp);
-  if (!res || hog_found) return;
+  if (!res || skip) return;
   out.haar_frame = res->frame_id;
   for (const HaarDetection& d : res->detections) {
     const auto z = upperBodyDepth(depth, d.rect);
@@ -276,7 +277,14 @@ void PersonDetector::haarLayer(const cv::Mat& bgr, const cv::Mat& depth,
     if (headTooBroad(depth, k, d.rect, *z)) continue;
     const Eigen::Vector3f p =
         k.backProject(d.rect.x + 0.5f * d.rect.width, d.rect.y + 0.5f * d.rect.height, *z);
-    found.push_back(makeDetection(DetectorLayer::kHaar, d.neighbours, p, d.rect, -1));
+    PersonDetection haar = makeDetection(DetectorLayer::kHaar, d.neighbours, p, d.rect, -1);
+    // Under kBlob `found` holds HOG's persons: a hit on one is that person. (suppress()
+    // would rank the two by confidence, and neighbour counts are not SVM margins.)
+    const bool hog_person = std::any_of(found.begin(), found.end(), [&](const PersonDetection& e) {
+      return (haar.position_base - e.position_base).head<2>().norm() < params_.nms_ground_distance;
+    });
+    if (hog_person) continue;
+    found.push_back(std::move(haar));
     found.back().extent = BodyExtent::kUpperBody;
     found.back().size = BodySize{width_m, d.rect.height * *z / k.fy};
   }

@@ -294,6 +294,51 @@ TEST_F(RealFrames, HaarOnlyWhenHogFindsNobody) {
   }
 }
 
+// haar_gate blob: the cascade is asked in a frame where HOG found people, on the blobs HOG
+// turned down only; a Haar hit on a person HOG found is the same person, not a second one.
+TEST_F(RealFrames, HaarGateBlobLooksAtTheBlobsHogTurnedDown) {
+  if (!load("five_people.pcd")) PDT_REQUIRE_SHARED_DATA("five_people.pcd not found");
+  std::vector<cv::Rect> asked;
+  std::vector<cv::Rect> answer;  // what the fake cascade reports
+  const pdt::HaarDetectFn fake = [&](const pdt::HaarRequest& r) {
+    for (const pdt::HaarRegion& g : r.regions) asked.push_back(g.rect);
+    std::vector<pdt::HaarDetection> out;
+    for (const cv::Rect& a : answer) out.push_back({a, 5});
+    return out;
+  };
+  pdt::PersonDetectorParams p = shippedParams();
+  ASSERT_EQ(p.haar_gate, pdt::HaarGate::kFrame) << "the shipped gate is the paper's";
+  p.haar.asynchronous = false;
+  p.haar_gate = pdt::HaarGate::kBlob;
+  p.haar_max_depth = 7.0f;  // the two blobs HOG turns down here are 4.7 and 6.3 m away
+  pdt::PersonDetector det(p, fake);
+  const auto first = run(det, 1);
+  std::vector<cv::Rect> hog_boxes;
+  for (const auto& d : first.persons) {
+    if (d.layer == pdt::DetectorLayer::kHog) hog_boxes.push_back(d.bbox);
+  }
+  ASSERT_EQ(hog_boxes.size(), 5u);
+  EXPECT_TRUE(first.haar_requested);
+  ASSERT_FALSE(asked.empty());
+  for (const cv::Rect& region : asked) {
+    for (const cv::Rect& person : hog_boxes) {
+      // A region is a padded blob box: none is centred on a person HOG found.
+      const cv::Point2f rc(region.x + 0.5f * region.width, region.y + 0.5f * region.height);
+      const cv::Point2f pc(person.x + 0.5f * person.width, person.y + 0.5f * person.height);
+      EXPECT_GT(cv::norm(rc - pc), 5.0) << "region " << region << " is person " << person;
+    }
+  }
+  // The upper body of the first HOG person, reported by the cascade: still five persons.
+  const cv::Rect& b = hog_boxes.front();
+  answer = {cv::Rect(b.x, b.y, b.width, b.height / 2)};
+  const auto second = run(det, 2);
+  EXPECT_TRUE(second.haar_requested);
+  EXPECT_EQ(second.persons.size(), first.persons.size());
+  int hog = 0;
+  for (const auto& d : second.persons) hog += d.layer == pdt::DetectorLayer::kHog;
+  EXPECT_EQ(hog, 5);
+}
+
 TEST_F(RealFrames, AsyncHaarResultUsedOnTheNextFrame) {
   if (!load("five_people.pcd")) PDT_REQUIRE_SHARED_DATA("five_people.pcd not found");
   std::atomic<int> calls{0};

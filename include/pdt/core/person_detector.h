@@ -28,6 +28,9 @@ namespace pdt {
 // Which layer confirmed a detection; values are msg/DetectedPerson.msg's DETECTOR_*.
 enum class DetectorLayer : uint8_t { kHog = 0, kHaar = 1, kDepth = 2, kHeadShoulders = 3 };
 
+// Which frames the Haar fallback runs in (PersonDetectorParams::haar_gate).
+enum class HaarGate { kFrame, kBlob };
+
 struct PersonDetectorParams {
   SegmentationParams segmentation;
   BlobFilterParams filter;
@@ -63,6 +66,10 @@ struct PersonDetectorParams {
   // mounting), which must beat the threshold by this margin (default 0.5).
   bool unverified_floor_retry = true;
   float unverified_floor_margin = 0.5f;
+  // When the Haar fallback runs. kFrame, the paper's reading ("only when HOG finds
+  // nothing"): only in frames where HOG found nobody. kBlob: in every frame, on the regions
+  // below, so that a second person HOG misses is looked at while HOG finds a first one.
+  HaarGate haar_gate = HaarGate::kFrame;
   // Haar regions: rejected blobs that may hide a person (merged with a wall or furniture:
   // too wide / too tall / top too high / too flat) and accepted blobs HOG turned down.
   float haar_region_pad = 0.2f;       // fraction of the bbox added on each side (0.2)
