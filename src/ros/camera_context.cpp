@@ -98,20 +98,26 @@ std::optional<Eigen::Isometry3f> CameraContext::mounting(const std_msgs::Header&
     return std::nullopt;
   }
   if (config_.mounting_source == "tf" && tf_buffer_) {
-    try {
-      // The camera is rigidly mounted: the latest transform is as good as the stamped one
-      // and does not fail when tf_static arrived after the first image.
-      const auto tf = tf_buffer_->lookupTransform(config_.base_frame, header.frame_id, ros::Time(0));
-      note("tf", false);
-      if (kind) *kind = PriorKind::kMeasured;
-      return tf2::transformToEigen(tf).cast<float>();
-    } catch (const std::exception& e) {
-      ROS_WARN_THROTTLE(10.0, "[%s] no tf %s <- %s (%s); using the configured mounting",
-                        log_name_.c_str(), config_.base_frame.c_str(), header.frame_id.c_str(),
-                        e.what());
-      note("camera.yaml: no tf " + config_.base_frame + " <- " + header.frame_id, true);
-      return config_.mounting();
+    // The camera is rigidly mounted: the latest transform is as good as the stamped one
+    // and does not fail when tf_static arrived after the first image. canTransform first:
+    // a robot or bag without that tf would otherwise throw and catch in every frame.
+    std::string why;
+    if (tf_buffer_->canTransform(config_.base_frame, header.frame_id, ros::Time(0), &why)) {
+      try {
+        const auto tf =
+            tf_buffer_->lookupTransform(config_.base_frame, header.frame_id, ros::Time(0));
+        note("tf", false);
+        if (kind) *kind = PriorKind::kMeasured;
+        return tf2::transformToEigen(tf).cast<float>();
+      } catch (const std::exception& e) {
+        why = e.what();  // the tree changed between the two calls
+      }
     }
+    ROS_WARN_THROTTLE(10.0, "[%s] no tf %s <- %s (%s); using the configured mounting",
+                      log_name_.c_str(), config_.base_frame.c_str(), header.frame_id.c_str(),
+                      why.c_str());
+    note("camera.yaml: no tf " + config_.base_frame + " <- " + header.frame_id, true);
+    return config_.mounting();
   }
   note("camera.yaml (mounting_source: " + config_.mounting_source + ")", false);
   return config_.mounting();
