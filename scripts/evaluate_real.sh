@@ -26,6 +26,10 @@ while [ $# -gt 0 ]; do
     *) echo "evaluate_real.sh: unknown argument $1" >&2; exit 1 ;;
   esac
 done
+if [ "$README" = 1 ] && [ ${#CONFIG_ARGS[@]} -gt 0 ]; then
+  echo "evaluate_real.sh: --readme takes the shipped config only (the README's table is its)" >&2
+  exit 1
+fi
 PY=$ROOT/.venv/bin/python
 RUNNER=$ROOT/.ws/devel/lib/pdt/pdt_offline
 [ -x "$RUNNER" ] || { echo "evaluate_real.sh: $RUNNER not built (run scripts/test.sh)" >&2; exit 1; }
@@ -49,7 +53,7 @@ done
 echo >&2
 cd "$ROOT/scripts"
 "$PY" -m pdt_real.table --bags "$OUT" --runs "$RUNS" --variant "$VARIANT" \
-  --out "$OUT/results_table.md"
+  "${CONFIG_ARGS[@]}" --out "$OUT/results_table.md"
 echo "written: $OUT/results_table.md"
 if [ "$README" = 1 ]; then
   "$PY" -m pdt_real.readme "$ROOT/README.md" real "$OUT/results_table.md" \

@@ -43,7 +43,7 @@ def _cells(name, n_bags, c) -> list[str]:
             f3(c["FN"]), f3(c["precision"]), f3(c["recall"]), f3(c["fp_per_frame"])]
 
 
-def tables(scores: dict, variant: str = "integrated") -> str:
+def tables(scores: dict, variant: str = "integrated", config: str = "shipped config/") -> str:
     rows = []
     for g in GROUPS:
         rs = [r for grp, r in scores.values() if grp == g]
@@ -53,7 +53,7 @@ def tables(scores: dict, variant: str = "integrated") -> str:
     if people:
         rows.append(_cells("all with persons", len(people), camera.combine(people)))
     per_bag = [[stem] + _cells(stem, 1, r)[2:] for stem, (_, r) in scores.items()]
-    lines = [f"REAL frames (pdt_offline --variant {variant}, shipped config/; camera-frame "
+    lines = [f"REAL frames (pdt_offline --variant {variant}, {config}; camera-frame "
              "per-person matching within 0.5 m, pdt_eval/camera.py)", "",
              md_table(HEAD, rows), "",
              "Every source frame is repeated 10 times at 15 Hz in its bag, so frames and "
@@ -70,12 +70,15 @@ def main(argv=None) -> int:
     p.add_argument("--runs", type=Path, required=True, help="folder of <bag stem>/ runs")
     p.add_argument("--out", type=Path, default=None, help="Markdown file to write")
     p.add_argument("--variant", default="integrated", help="label only")
+    p.add_argument("--config-dir", default=None,
+                   help="label only: the --config-dir the runs used (default: shipped config/)")
     opt = p.parse_args(argv)
     scores = score(opt.bags, opt.runs)
     if not scores:
         print(f"no runs under {opt.runs}", file=sys.stderr)
         return 2
-    text = tables(scores, opt.variant)
+    config = f"config from {opt.config_dir}" if opt.config_dir else "shipped config/"
+    text = tables(scores, opt.variant, config)
     print(text)
     if opt.out:
         opt.out.write_text(text)
