@@ -172,7 +172,6 @@ catkin_install_python(PROGRAMS
   scripts/pdt_import_real
   scripts/train_hog_svm.py
   scripts/tune_hog_threshold.py
-  scripts/probe_depth_hog.py
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY scripts/pdt_bench scripts/pdt_eval scripts/pdt_faults scripts/pdt_hog scripts/pdt_real
   scripts/pdt_synth

@@ -43,6 +43,17 @@ hog:
   # Blob tops lower than this above the floor are scored by it, metres (default 1.45: a
   # seated adult's head is 1.0-1.45 m above the floor, a standing one's 1.5-1.9 m).
   seated_max_top: 1.45
+  # Depth model: a third SVM of ours on the same window and descriptor of the depth image,
+  # coded as 8-bit disparity (0.5 m -> 255, 8 m -> 0; the model file carries the code),
+  # trained on the TRAINING split only (scripts/train_hog_svm.py --cue depth: no RGB prior,
+  # hard negatives mined). When set, it scores the expected window of a blob that no colour
+  # model made a person. Off: measured, it adds more false than true positives (README,
+  # "Depth model"). Relative to the package; "" = none (default "").
+  depth_model_path: ""
+  # Its margin for a person when it is on, SVM margin units (default 0.0; 2.0 here: the
+  # smallest margin at which the depth model alone reaches per-instance precision 0.99 on
+  # the TRAINING split, as hit_threshold was chosen; tune_hog_threshold.py --model depth).
+  depth_hit_threshold: 2.0
 # HOG results kept for windows whose picture has not changed (src/core/hog_reuse.cpp): in a
 # home most of what passes the blob filter stands still between frames (a person waiting or
 # talking, a coat stand, a chair), HOG gives the same picture the same descriptor, and it is

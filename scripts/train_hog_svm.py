@@ -5,6 +5,8 @@ Train (deterministic on one machine; bags are generated on first use):
     .venv/bin/python scripts/train_hog_svm.py --generate
     .venv/bin/python scripts/train_hog_svm.py --generate --posture sit --prior pdt \
         --extra-seeds 3 --out models/hog_svm_seated.yml
+    .venv/bin/python scripts/train_hog_svm.py --generate --cue depth \
+        --out models/hog_svm_depth.yml
 The first no longer reproduces the shipped person model (README, "Tests and benchmarks"):
 write to another --out to compare.
 
@@ -17,6 +19,12 @@ every visible person, then hard negatives mined with a first model. The SVM is r
 towards OpenCV's default people detector (--prior), so it keeps what real people look like.
 Validation holds out whole scenarios (--val-scenarios). Writes window size and the HOG
 detector vector (weights, bias: score = w.x + b) as OpenCV YAML.
+
+--cue depth trains the same descriptor on the depth image instead, coded as 8-bit
+disparity (pdt_hog.window.depth_code, whose constants the model file carries): a body's
+outline in depth, which holds where the RGB image is dark, low in contrast or unlike our
+renders. No RGB prior applies there. tune_hog_threshold.py --model depth then chooses
+hog/depth_hit_threshold on the training split.
 
 Arguments:
   --bags DIR             train-split bags <scenario>_train.bag (default out/hog_train_bags)
@@ -32,14 +40,16 @@ Arguments:
   --lam F                L2 regularisation of the SVM (default 1e-3)
   --prior {none,default,pdt}  regularise towards OpenCV's default people detector (trained
                          on real INRIA people), or towards models/hog_svm_pdt.yml (pdt),
-                         instead of 0 (default: default)
+                         instead of 0 (default: default for rgb, none for depth)
+  --cue {rgb,depth}      the image the descriptor is computed on (default rgb)
   --posture {any,sit}    positives: every person (any), or seated people only (sit: the
                          seated model, its negatives then have seated heights, 0.95-1.45 m)
                          (default: any)
   --seed N               sampling seed (default 0)
   --extra-seeds N        also N more train-split variants of every training scenario (new
                          scenario seeds, bags <scenario>_s<seed>.bag; default 0)
-  --out PATH             model file (default models/hog_svm_pdt.yml)
+  --out PATH             model file (default models/hog_svm_pdt.yml; for --cue depth,
+                         models/hog_svm_depth.yml)
   --compare MODEL...     train nothing: score each model on one validation sample drawn
                          the same for all (with --posture as it was trained)
 """
@@ -65,8 +75,10 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT / "scripts"))
 
 from pdt_hog.window import (  # noqa: E402
+    DEPTH_CODE,
     WIN,
     PersonWindow,
+    depth_code,
     extract_window,
     make_hog,
     train_linear_svm,
@@ -292,12 +304,22 @@ def load_detector(path: Path) -> np.ndarray:
     return d.astype(np.float64).ravel()
 
 
-def save(path: Path, w, b, notes: str):
+def coded(f: Frame) -> Frame:
+    """The frame with its depth code in place of the colour image (--cue depth)."""
+    return Frame(depth_code(f.depth_mm.astype(np.float32) * np.float32(1e-3)), f.depth_mm,
+                 f.t_cw, f.persons)
+
+
+def save(path: Path, w, b, notes: str, cue: str = "rgb"):
     path.parent.mkdir(parents=True, exist_ok=True)
     fs = cv2.FileStorage(str(path), cv2.FILE_STORAGE_WRITE)
     fs.write("window_width", WIN[0])
     fs.write("window_height", WIN[1])
     fs.write("notes", notes)
+    fs.write("cue", cue)
+    if cue == "depth":
+        for key, value in DEPTH_CODE.items():
+            fs.write(f"depth_code_{key}", value)
     fs.write("detector", np.concatenate([w, [b]]).astype(np.float32).reshape(1, -1))
     fs.release()
 
@@ -319,13 +341,21 @@ def main(argv=None):
     ap.add_argument("--mine-per-frame", type=int, default=40)
     ap.add_argument("--max-hard", type=int, default=6000)
     ap.add_argument("--lam", type=float, default=1e-3)
-    ap.add_argument("--prior", choices=("none", "default", "pdt"), default="default")
+    ap.add_argument("--prior", choices=("none", "default", "pdt"))
+    ap.add_argument("--cue", choices=("rgb", "depth"), default="rgb")
     ap.add_argument("--posture", choices=("any", "sit"), default="any")
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--extra-seeds", type=int, default=0)
     ap.add_argument("--compare", nargs="+", metavar="MODEL")
-    ap.add_argument("--out", default=str(ROOT / "models" / "hog_svm_pdt.yml"))
+    ap.add_argument("--out")
     args = ap.parse_args(argv)
+    if args.prior is None:
+        args.prior = "default" if args.cue == "rgb" else "none"
+    if args.cue == "depth" and (args.prior != "none" or args.posture != "any"):
+        ap.error("--cue depth takes --prior none and --posture any: the priors are RGB models")
+    if args.out is None:
+        args.out = str(ROOT / "models" / ("hog_svm_pdt.yml" if args.cue == "rgb"
+                                          else "hog_svm_depth.yml"))
     if not 0 <= args.extra_seeds < 1000:
         ap.error("--extra-seeds must be in [0, 1000): library seeds are 1000 apart")
 
@@ -338,6 +368,8 @@ def main(argv=None):
     for n in [] if args.compare else train:  # validation stays the library variants
         for p in ensure_bags(args, [n], args.extra_seeds)[1:]:
             frames_by_name[n] = frames_by_name[n] + read_frames(p)
+    if args.cue == "depth":
+        frames_by_name = {n: [coded(f) for f in fr] for n, fr in frames_by_name.items()}
     if args.compare:
         xv, yv, _ = dataset(frames_by_name, val, args, np.random.default_rng(args.seed), make_hog())
         compare(args.compare, xv, yv, args.posture)
@@ -366,10 +398,10 @@ def main(argv=None):
     print(f"round 1  +{len(hard)} hard negatives")
     print(f"         train {accuracy(x, y, w, b)}\n         val   {accuracy(xv, yv, w, b)}")
     notes = (f"train_hog_svm.py seed={args.seed} lam={args.lam} prior={args.prior} "
-             f"posture={args.posture} extra_seeds={args.extra_seeds} "
+             f"posture={args.posture} cue={args.cue} extra_seeds={args.extra_seeds} "
              f"train={','.join(train)} val={','.join(val)} hard={len(hard)}; "
              "score = w.x + b (OpenCV HOG detector)")
-    save(Path(args.out), w, b, notes)
+    save(Path(args.out), w, b, notes, args.cue)
     print(f"wrote {args.out}")
     if args.posture == "sit":
         matched_threshold(train_frames, w, b, args, rng, hog)

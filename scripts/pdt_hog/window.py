@@ -29,6 +29,26 @@ def make_hog() -> cv2.HOGDescriptor:
     return cv2.HOGDescriptor(WIN, (16, 16), (8, 8), (8, 8), 9, 1, -1.0, 0, 0.2, True, 64, False)
 
 
+# The depth model's input (train_hog_svm.py --cue depth): disparity as 8 bits, NEAR m -> 255,
+# FAR m -> 0, no reading (or closer than MIN_VALID m) -> 0. Disparity, not depth, because
+# the sensor's noise grows with z^2 and a body's depth steps shrink with distance: in
+# disparity a person's outline has about the same contrast at 1 m and at 4 m. Saved in the
+# model file; the C++ HogClassifier codes its windows from those values.
+DEPTH_CODE = {"near": 0.5, "far": 8.0, "min_valid": 0.3}
+
+
+def depth_code(depth_m: np.ndarray, near: float = DEPTH_CODE["near"],
+               far: float = DEPTH_CODE["far"],
+               min_valid: float = DEPTH_CODE["min_valid"]) -> np.ndarray:
+    """Depth (m, float; NaN or 0 = no reading) as the depth model's CV_8UC1 image."""
+    z = np.asarray(depth_m, np.float32)
+    valid = np.isfinite(z) & (z > min_valid)
+    gain = np.float32(255.0 / (1.0 / near - 1.0 / far))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        d = (np.float32(1.0) / z - np.float32(1.0 / far)) * gain
+    return np.where(valid, np.clip(d, 0.0, 255.0), 0.0).astype(np.uint8)
+
+
 def _round(x: float) -> int:
     return int(math.floor(x + 0.5))  # std::lround for the non-negative values that matter
 

@@ -225,6 +225,8 @@ PersonDetectorParams loadPersonDetectorParams(const ParamReader& r) {
   r.get("hog/seated_model_path", p.hog.seated_model_path);
   r.get("hog/seated_hit_threshold", p.hog.seated_hit_threshold);
   r.get("hog/seated_max_top", p.hog.seated_max_top);
+  r.get("hog/depth_model_path", p.hog.depth_model_path);
+  r.get("hog/depth_hit_threshold", p.hog.depth_hit_threshold);
   r.get("hog_reuse/max_grey_step", p.hog_reuse.max_grey_step);
   r.get("hog_reuse/max_window_shift", p.hog_reuse.max_window_shift);
   r.get("hog_reuse/max_age", p.hog_reuse.max_age);
@@ -331,7 +333,8 @@ PipelineConfig loadPipelineConfig(const std::string& dir) {
   const YamlParams tracker = yamlFiles(dir, {"tracker.yaml"});
   c.tracker = loadTrackerParams(tracker);
   c.node = loadTrackerNodeOptions(tracker);
-  for (std::string* model : {&c.detector.hog.model_path, &c.detector.hog.seated_model_path}) {
+  for (std::string* model : {&c.detector.hog.model_path, &c.detector.hog.seated_model_path,
+                             &c.detector.hog.depth_model_path}) {
     if (!model->empty() && model->front() != '/') *model = dir + "/../" + *model;
   }
   return c;

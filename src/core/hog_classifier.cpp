@@ -11,7 +11,23 @@
 
 namespace pdt {
 
-void loadHogModel(const std::string& path, cv::HOGDescriptor& hog) {
+void codeDepth(const cv::Mat& depth_m, const DepthCode& code, cv::Mat& out) {
+  CV_Assert(depth_m.type() == CV_32FC1);
+  out.create(depth_m.size(), CV_8UC1);
+  const float inv_far = 1.0f / code.far;
+  const float gain = 255.0f / (1.0f / code.near - inv_far);
+  for (int v = 0; v < depth_m.rows; ++v) {
+    const float* z = depth_m.ptr<float>(v);
+    uchar* o = out.ptr<uchar>(v);
+    for (int u = 0; u < depth_m.cols; ++u) {
+      // NaN fails the comparison and reads as no reading.
+      const float d = z[u] > code.min_valid ? (1.0f / z[u] - inv_far) * gain : 0.0f;
+      o[u] = static_cast<uchar>(std::clamp(d, 0.0f, 255.0f));
+    }
+  }
+}
+
+void loadHogModel(const std::string& path, cv::HOGDescriptor& hog, DepthCode* depth_code) {
   cv::FileStorage fs;
   try {
     fs.open(path, cv::FileStorage::READ);
@@ -23,6 +39,25 @@ void loadHogModel(const std::string& path, cv::HOGDescriptor& hog) {
   const int h = static_cast<int>(fs["window_height"].real());
   cv::Mat detector;
   fs["detector"] >> detector;
+  std::string cue = "rgb";  // files written before the depth model have no cue
+  if (!fs["cue"].empty()) cue = static_cast<std::string>(fs["cue"]);
+  if (cue != (depth_code ? "depth" : "rgb")) {
+    throw std::runtime_error("HOG model '" + path + "' is trained on the " + cue +
+                             " image; this slot needs a " + (depth_code ? "depth" : "rgb") +
+                             " model");
+  }
+  if (depth_code) {
+    const auto read = [&](const char* key, float& value) {
+      if (fs[key].empty()) throw std::runtime_error("HOG model '" + path + "' lacks " + key);
+      value = static_cast<float>(fs[key].real());
+    };
+    read("depth_code_near", depth_code->near);
+    read("depth_code_far", depth_code->far);
+    read("depth_code_min_valid", depth_code->min_valid);
+    if (!(depth_code->near > 0.0f && depth_code->far > depth_code->near)) {
+      throw std::runtime_error("HOG model '" + path + "' needs 0 < depth_code_near < far");
+    }
+  }
   if (w <= 0 || h <= 0 || detector.empty()) {
     throw std::runtime_error("HOG model '" + path +
                              "' lacks window_width / window_height / detector");
@@ -64,23 +99,27 @@ std::optional<WindowGeometry> windowGeometry(const cv::Mat& image, const PersonW
   return g;
 }
 
-cv::Mat extractWindowRegion(const cv::Mat& image, const PersonWindow& w, float scale,
-                            const cv::Size& win_size, float top_margin, float body_height,
-                            int search_px, cv::Point2f* origin, float* px_per_window_px) {
-  const std::optional<WindowGeometry> g =
-      windowGeometry(image, w, scale, win_size, top_margin, body_height, search_px);
-  if (!g) return {};
-  const float k = g->k;
-  const cv::Size out_size = g->size;
-  const float ox = g->origin.x, oy = g->origin.y;
-  if (origin) *origin = {ox, oy};
-  if (px_per_window_px) *px_per_window_px = 1.0f / k;
+namespace {
 
-  const int sx0 = std::max(0, static_cast<int>(std::floor(ox)));
-  const int sy0 = std::max(0, static_cast<int>(std::floor(oy)));
-  const int sx1 = std::min(image.cols, static_cast<int>(std::ceil(ox + out_size.width / k)));
-  const int sy1 = std::min(image.rows, static_cast<int>(std::ceil(oy + out_size.height / k)));
+// The image pixels the region of `g` reads, clipped to the image; empty when it misses it.
+cv::Rect sourceRect(const cv::Size& image, const WindowGeometry& g) {
+  const int sx0 = std::max(0, static_cast<int>(std::floor(g.origin.x)));
+  const int sy0 = std::max(0, static_cast<int>(std::floor(g.origin.y)));
+  const int sx1 =
+      std::min(image.width, static_cast<int>(std::ceil(g.origin.x + g.size.width / g.k)));
+  const int sy1 =
+      std::min(image.height, static_cast<int>(std::ceil(g.origin.y + g.size.height / g.k)));
   if (sx1 <= sx0 || sy1 <= sy0) return {};
+  return {sx0, sy0, sx1 - sx0, sy1 - sy0};
+}
+
+// The region of `g` from `src`, the image's pixels in `rect` (sourceRect): anti-aliased
+// resize, border replicated; empty when it is degenerate.
+cv::Mat resampleRegion(const cv::Mat& src_pixels, const cv::Rect& rect, const WindowGeometry& g) {
+  const float k = g.k;
+  const cv::Size out_size = g.size;
+  const float ox = g.origin.x, oy = g.origin.y;
+  const int sx0 = rect.x, sy0 = rect.y, sx1 = rect.br().x, sy1 = rect.br().y;
   const auto to_dst = [k](float src, float o, int hi) {
     return std::clamp(static_cast<int>(std::lround((src - o) * k)), 0, hi);
   };
@@ -90,7 +129,7 @@ cv::Mat extractWindowRegion(const cv::Mat& image, const PersonWindow& w, float s
   // Anti-aliasing: an integer-factor box average first (INTER_AREA's integer path, in
   // box_average.h; the generic non-integer one costs ~10x more), then bilinear to the
   // exact size.
-  cv::Mat src = image(cv::Rect(sx0, sy0, sx1 - sx0, sy1 - sy0));
+  cv::Mat src = src_pixels;
   const int n = std::max(1, static_cast<int>(1.0f / k));
   cv::Mat boxed, resized;
   if (n >= 2 && src.cols >= n && src.rows >= n) {
@@ -102,6 +141,20 @@ cv::Mat extractWindowRegion(const cv::Mat& image, const PersonWindow& w, float s
   cv::copyMakeBorder(resized, out, dy0, out_size.height - dy1, dx0, out_size.width - dx1,
                      cv::BORDER_REPLICATE);
   return out;
+}
+
+}  // namespace
+
+cv::Mat extractWindowRegion(const cv::Mat& image, const PersonWindow& w, float scale,
+                            const cv::Size& win_size, float top_margin, float body_height,
+                            int search_px, cv::Point2f* origin, float* px_per_window_px) {
+  const std::optional<WindowGeometry> g =
+      windowGeometry(image, w, scale, win_size, top_margin, body_height, search_px);
+  if (!g) return {};
+  if (origin) *origin = g->origin;
+  if (px_per_window_px) *px_per_window_px = 1.0f / g->k;
+  const cv::Rect rect = sourceRect(image.size(), *g);
+  return rect.empty() ? cv::Mat() : resampleRegion(image(rect), rect, *g);
 }
 
 cv::Mat windowThumbnail(const cv::Mat& bgr, const WindowGeometry& g, int block) {
@@ -163,6 +216,15 @@ HogClassifier::HogClassifier(const HogParams& params) : params_(params) {
     }
     seated_ = seated.svmDetector;
   }
+  if (!params_.depth_model_path.empty()) {
+    cv::HOGDescriptor depth;
+    loadHogModel(params_.depth_model_path, depth, &depth_code_);
+    if (depth.winSize != hogs_.front().winSize) {
+      throw std::runtime_error("HOG depth model '" + params_.depth_model_path +
+                               "' must have the person models' window size");
+    }
+    depth_svm_ = depth.svmDetector;
+  }
 }
 
 namespace {
@@ -200,6 +262,35 @@ double HogClassifier::scoreOneWindow(const cv::Mat& window, bool seated, bool* b
     best = std::max(best, s);
   }
   return best;
+}
+
+std::optional<HogHit> HogClassifier::classifyDepth(const cv::Mat& depth_m,
+                                                   const PersonWindow& w) const {
+  if (depth_svm_.empty() || depth_m.type() != CV_32FC1) return std::nullopt;
+  const cv::Size win = hogs_.front().winSize;
+  const std::optional<WindowGeometry> g = windowGeometry(
+      depth_m, w, params_.scales.front(), win, params_.top_margin, params_.body_height, 0);
+  if (!g) return std::nullopt;
+  const cv::Rect rect = sourceRect(depth_m.size(), *g);
+  if (rect.empty()) return std::nullopt;
+  // Only the pixels this window reads are coded: a frame's few windows, not its 300k pixels.
+  cv::Mat code;
+  codeDepth(depth_m(rect), depth_code_, code);
+  const cv::Mat window = resampleRegion(code, rect, *g);
+  if (window.empty()) return std::nullopt;
+  std::vector<float> descriptor;
+  hogs_.front().compute(window, descriptor);
+  HogHit hit;
+  hit.score = margin(depth_svm_, descriptor) - params_.depth_hit_threshold + params_.hit_threshold;
+  hit.person = hit.score > params_.hit_threshold;
+  hit.by_depth = true;
+  const float px = 1.0f / g->k;
+  hit.rect = cv::Rect(cv::Point(static_cast<int>(g->origin.x),
+                                static_cast<int>(g->origin.y + params_.top_margin * px)),
+                      cv::Size(static_cast<int>(win.width * px),
+                               static_cast<int>(params_.body_height * px))) &
+             cv::Rect(0, 0, depth_m.cols, depth_m.rows);
+  return hit;
 }
 
 cv::Mat HogClassifier::expectedThumbnail(const cv::Mat& bgr, const PersonWindow& w) const {

@@ -372,6 +372,12 @@ HogHit PersonDetector::classifyBlob(const cv::Mat& bgr, const cv::Mat& depth,
   if (!hit.person && params_.unverified_floor_retry && floor.source == FloorSource::kMounting) {
     retry(personWindow(b, FloorEstimate{}, k, params_, top_cut), params_.unverified_floor_margin);
   }
+  // Where the colour image shows no person (dim light, clothes like the wall behind, a
+  // texture unlike the training renders) the body's outline in depth still may.
+  if (!hit.person && hog_.hasDepthModel()) {
+    const auto by_depth = hog_.classifyDepth(depth, personWindow(b, floor, k, params_, top_cut));
+    if (by_depth && by_depth->person) hit = *by_depth;
+  }
   // Only on a floor the depth confirmed: under a prior alone (kMounting) a blob's top can be
   // off by the prior's error, and the unverified-floor retry above treats it so too.
   const bool floor_seen = floor.valid() && floor.source != FloorSource::kMounting;

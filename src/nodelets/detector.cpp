@@ -64,6 +64,7 @@ class DetectorNodelet : public nodelet::Nodelet {
       params = loadPersonDetectorParams(NodeHandleParams(pnh));
       resolveModelPath(params.hog.model_path);
       resolveModelPath(params.hog.seated_model_path);
+      resolveModelPath(params.hog.depth_model_path);
       detector_ = std::make_unique<PersonDetector>(params);
     } catch (const std::exception& e) {
       // A missing model or cascade file must not keep the node from running: degrade to
@@ -72,6 +73,7 @@ class DetectorNodelet : public nodelet::Nodelet {
                     "Haar layer", e.what());
       params.hog.model = HogModel::kOpenCvDefault;
       params.hog.seated_model_path.clear();
+      params.hog.depth_model_path.clear();
       params.use_haar = false;
       detector_ = std::make_unique<PersonDetector>(params);
     }

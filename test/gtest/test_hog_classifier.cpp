@@ -290,3 +290,79 @@ TEST(HogModelFile, SeatedModelNeedsOneWindowPerScale) {
   p.search_strides = 1;
   EXPECT_THROW(pdt::HogClassifier c(p), std::invalid_argument);
 }
+
+// The depth code (pdt_hog.window.depth_code mirrors it): disparity between the model's near
+// and far, 0 where there is no reading.
+TEST(HogDepthCode, DisparityBetweenNearAndFar) {
+  const pdt::DepthCode code{0.5f, 8.0f, 0.3f};
+  cv::Mat depth(1, 7, CV_32FC1);
+  const float z[] = {0.4f, 0.5f, 2.0f, 8.0f, 10.0f, 0.2f, NAN};
+  for (int i = 0; i < 7; ++i) depth.at<float>(0, i) = z[i];
+  cv::Mat out;
+  pdt::codeDepth(depth, code, out);
+  ASSERT_EQ(out.type(), CV_8UC1);
+  const int at_2m = static_cast<int>((0.5f - 0.125f) * 255.0f / (2.0f - 0.125f));  // 51
+  const int expected[] = {255, 255, at_2m, 0, 0, 0, 0};
+  for (int i = 0; i < 7; ++i) EXPECT_EQ(out.at<uchar>(0, i), expected[i]) << "z " << z[i];
+}
+
+// The shipped config with the depth model switched on: the shipped config leaves it off
+// (README, "Depth model"), but its threshold is the one the model would run with.
+namespace {
+
+pdt::HogParams withDepthModel() {
+  pdt::HogParams p = pdt_test::shippedConfig().detector.hog;
+  EXPECT_TRUE(p.depth_model_path.empty()) << "the shipped config now has a depth model";
+  p.depth_model_path = repoFile("models/hog_svm_depth.yml");
+  return p;
+}
+
+}  // namespace
+
+// A model file says what image it was trained on; a slot refuses the other kind.
+TEST(HogModelFile, DepthAndColourModelsAreNotInterchangeable) {
+  const pdt::HogParams shipped = withDepthModel();
+  cv::HOGDescriptor hog;
+  EXPECT_THROW(pdt::loadHogModel(shipped.depth_model_path, hog), std::runtime_error);
+  pdt::DepthCode code;
+  EXPECT_THROW(pdt::loadHogModel(shipped.model_path, hog, &code), std::runtime_error);
+  code = {};
+  pdt::loadHogModel(shipped.depth_model_path, hog, &code);
+  EXPECT_GT(code.far, code.near);
+  pdt::HogParams swapped = shipped;
+  swapped.depth_model_path = shipped.model_path;
+  EXPECT_THROW(pdt::HogClassifier c(swapped), std::runtime_error);
+}
+
+// classifyDepth codes only the pixels the window reads; its margin must be the one of the
+// whole frame coded and then cut, as train_hog_svm.py --cue depth cuts its samples (windows
+// inside the frame and cut by its borders).
+TEST_F(RealFrame, DepthModelScoresTheWindowOfTheCodedFrame) {
+  const pdt::HogParams p = withDepthModel();
+  const pdt::HogClassifier hog(p);
+  ASSERT_TRUE(hog.hasDepthModel());
+  pdt::DepthCode code;
+  cv::HOGDescriptor depth_hog;
+  pdt::loadHogModel(p.depth_model_path, depth_hog, &code);
+  cv::Mat coded;
+  pdt::codeDepth(frame_.depth, code, coded);
+  int compared = 0;
+  for (const Eigen::Vector3f& c : {Eigen::Vector3f(-0.92f, 0.20f, 2.17f),
+                                   Eigen::Vector3f(0.47f, 0.20f, 2.64f),
+                                   Eigen::Vector3f(-1.2f, 0.3f, 1.4f),  // cut by the left edge
+                                   Eigen::Vector3f(0.0f, 0.2f, 3.5f)}) {
+    const pdt::PersonWindow w = windowOnPclFloor(c, 1.75f);
+    const auto hit = hog.classifyDepth(frame_.depth, w);
+    ASSERT_TRUE(hit.has_value());
+    EXPECT_TRUE(hit->by_depth);
+    const cv::Mat crop = pdt::extractWindowRegion(coded, w, p.scales.front(), {64, 128},
+                                                  p.top_margin, p.body_height, 0);
+    const double margin = detectMargin(depth_hog, crop);
+    EXPECT_NEAR(hit->score, margin - p.depth_hit_threshold + p.hit_threshold, 1e-4);
+    EXPECT_EQ(hit->person, margin > p.depth_hit_threshold);
+    ++compared;
+  }
+  EXPECT_EQ(compared, 4);
+  // No depth image, no depth score (the caller keeps the colour models' verdict).
+  EXPECT_FALSE(hog.classifyDepth(frame_.bgr, windowOnPclFloor({0.0f, 0.2f, 3.5f}, 1.75f)));
+}

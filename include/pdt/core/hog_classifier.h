@@ -46,6 +46,12 @@ struct HogParams {
   std::string seated_model_path;
   double seated_hit_threshold = 0.0;  // SVM margin, no unit (default 0)
   float seated_max_top = 1.45f;       // m (default 1.45: a seated adult's head is 1.0-1.45 m)
+  // Depth model: a linear SVM of ours on the same descriptor of the depth image coded as
+  // disparity (scripts/train_hog_svm.py --cue depth; the model file carries the code's
+  // constants). classifyDepth scores it on the expected window (the first of scales); a
+  // window is a person when its margin passes depth_hit_threshold. "" = none (default).
+  std::string depth_model_path;
+  double depth_hit_threshold = 0.0;  // SVM margin, no unit (default 0)
   // Layout of a person in the window (both models): INRIA-style 16 px margins on 128 rows.
   float top_margin = 16.0f;      // window px above the head (default 16)
   float body_height = 96.0f;     // window px from head top to feet (default 96)
@@ -68,7 +74,18 @@ struct HogHit {
   // Our SVM (kFile, kBoth) passed hit_threshold and OpenCV's default model (trained on
   // photographs of real people) did not; one window scored (search_strides 0) only.
   bool own_model_only = false;
+  bool by_depth = false;  // the depth model gave the score (classifyDepth)
 };
+
+// Depth as the depth model's CV_8UC1 image: disparity, `near` m -> 255, `far` m -> 0, no
+// reading (NaN, or not farther than min_valid m) -> 0. pdt_hog.window.depth_code mirrors
+// this; the constants come from the model file.
+struct DepthCode {
+  float near = 0.5f;       // m
+  float far = 8.0f;        // m
+  float min_valid = 0.3f;  // m
+};
+void codeDepth(const cv::Mat& depth_m, const DepthCode& code, cv::Mat& out);
 
 // Where the window region for a PersonWindow at `scale` lies in the image (see
 // extractWindowRegion); nullopt for a degenerate window.
@@ -110,6 +127,12 @@ class HogClassifier {
   cv::Mat expectedThumbnail(const cv::Mat& bgr, const PersonWindow& w) const;
   bool hasSeatedModel() const { return !seated_.empty(); }
 
+  // The depth model's hit for `w` on the CV_32FC1 depth image (m), at the first of
+  // params().scales, its margin shifted so that depth_hit_threshold lands on hit_threshold;
+  // nullopt without a depth model or when the window misses the image.
+  std::optional<HogHit> classifyDepth(const cv::Mat& depth_m, const PersonWindow& w) const;
+  bool hasDepthModel() const { return !depth_svm_.empty(); }
+
   const cv::HOGDescriptor& descriptor() const { return hogs_.front(); }
   const HogParams& params() const { return params_; }
 
@@ -122,9 +145,14 @@ class HogClassifier {
   HogParams params_;
   std::vector<cv::HOGDescriptor> hogs_;  // same window size; all scored on one crop
   std::vector<float> seated_;            // seated SVM: weights, then the bias; empty = none
+  std::vector<float> depth_svm_;         // depth SVM: weights, then the bias; empty = none
+  DepthCode depth_code_;
 };
 
 // Loads a detector saved by train_hog_svm.py into `hog` (window size, detector vector).
-void loadHogModel(const std::string& path, cv::HOGDescriptor& hog);
+// The file's cue must be the colour image, or with `depth_code` the depth code, whose
+// constants are then read into it.
+void loadHogModel(const std::string& path, cv::HOGDescriptor& hog,
+                  DepthCode* depth_code = nullptr);
 
 }  // namespace pdt
