@@ -280,10 +280,7 @@ void PersonDetector::haarLayer(const cv::Mat& bgr, const cv::Mat& depth,
     PersonDetection haar = makeDetection(DetectorLayer::kHaar, d.neighbours, p, d.rect, -1);
     // Under kBlob `found` holds HOG's persons: a hit on one is that person. (suppress()
     // would rank the two by confidence, and neighbour counts are not SVM margins.)
-    const bool hog_person = std::any_of(found.begin(), found.end(), [&](const PersonDetection& e) {
-      return (haar.position_base - e.position_base).head<2>().norm() < params_.nms_ground_distance;
-    });
-    if (hog_person) continue;
+    if (samePersonAsAny(haar, found)) continue;
     found.push_back(std::move(haar));
     found.back().extent = BodyExtent::kUpperBody;
     found.back().size = BodySize{width_m, d.rect.height * *z / k.fy};
@@ -396,6 +393,13 @@ HogHit PersonDetector::classifyBlob(const cv::Mat& bgr, const cv::Mat& depth,
   return hit;
 }
 
+bool PersonDetector::samePersonAsAny(const PersonDetection& d,
+                                     const std::vector<PersonDetection>& others) const {
+  return std::any_of(others.begin(), others.end(), [&](const PersonDetection& e) {
+    return (d.position_base - e.position_base).head<2>().norm() < params_.nms_ground_distance;
+  });
+}
+
 std::vector<PersonDetection> PersonDetector::suppress(std::vector<PersonDetection> found) const {
   // Classifier layers before depth-only ones, then by confidence; a detection closer than
   // nms_ground_distance on the floor to a kept one is the same person.
@@ -405,10 +409,7 @@ std::vector<PersonDetection> PersonDetector::suppress(std::vector<PersonDetectio
   });
   std::vector<PersonDetection> kept;
   for (const PersonDetection& d : found) {
-    const bool dup = std::any_of(kept.begin(), kept.end(), [&](const PersonDetection& e) {
-      return (d.position_base - e.position_base).head<2>().norm() < params_.nms_ground_distance;
-    });
-    if (!dup) kept.push_back(d);
+    if (!samePersonAsAny(d, kept)) kept.push_back(d);
   }
   return kept;
 }

@@ -237,6 +237,8 @@ class PersonDetector {
   HogHit classifyBlob(const cv::Mat& bgr, const cv::Mat& depth, const CameraIntrinsics& k,
                       const FloorEstimate& floor, const Blob& b);
   std::vector<PersonDetection> suppress(std::vector<PersonDetection> found) const;
+  // `d` stands closer than nms_ground_distance on the floor to one of `others`.
+  bool samePersonAsAny(const PersonDetection& d, const std::vector<PersonDetection>& others) const;
   static void checkImages(const cv::Mat& bgr, const cv::Mat& depth);
   void addAppearance(const cv::Mat& bgr, const cv::Mat& depth, PersonDetection& d);
 
