@@ -1,9 +1,20 @@
 """The trainer's window crop must match src/core/hog_classifier.cpp (same cases as
 test/gtest/test_hog_classifier.cpp), or the shipped SVM sees other crops than it learnt."""
 
+from pathlib import Path
+
 import cv2
 import numpy as np
-from pdt_hog.window import PersonWindow, extract_window, make_hog, train_linear_svm
+from pdt_hog.window import (
+    DEPTH_CODE,
+    PersonWindow,
+    depth_code,
+    extract_window,
+    make_hog,
+    train_linear_svm,
+)
+
+ROOT = Path(__file__).resolve().parents[2]
 
 
 def test_body_spans_the_window_body_rows():
@@ -66,3 +77,19 @@ def test_extra_training_variants_are_new_seeds_of_the_training_split(tmp_path):
     (tmp_path / "walk_by_train.bag").touch()
     with pytest.raises(SystemExit, match=r"walk_by_s\d+\.bag"):  # a missing variant fails
         train_hog_svm.ensure_bags(args, ["walk_by"], extra_seeds=1)
+
+
+def test_depth_code_is_the_cpp_one():
+    """Same cases as test_hog_classifier.cpp's HogDepthCode.DisparityBetweenNearAndFar."""
+    z = np.array([[0.4, 0.5, 2.0, 8.0, 10.0, 0.2, np.nan]], np.float32)
+    assert depth_code(z, 0.5, 8.0, 0.3).tolist() == [[255, 255, 51, 0, 0, 0, 0]]
+    assert depth_code(np.zeros((2, 3), np.float32)).dtype == np.uint8
+
+
+def test_depth_model_file_carries_the_trainers_code():
+    fs = cv2.FileStorage(str(ROOT / "models" / "hog_svm_depth.yml"), cv2.FILE_STORAGE_READ)
+    assert fs.getNode("cue").string() == "depth"
+    for key, value in DEPTH_CODE.items():
+        assert abs(fs.getNode(f"depth_code_{key}").real() - value) < 1e-6, key
+    assert fs.getNode("detector").mat().size == make_hog().getDescriptorSize() + 1
+    fs.release()
