@@ -48,7 +48,7 @@ hog:
   # trained on the TRAINING split only (scripts/train_hog_svm.py --cue depth: no RGB prior,
   # hard negatives mined). When set, it scores the expected window of a blob that no colour
   # model made a person. Off: measured, it adds more false than true positives (README,
-  # "Depth model"). Relative to the package; "" = none (default "").
+  # "Real frames", the depth model). Relative to the package; "" = none (default "").
   depth_model_path: ""
   # Its margin for a person when it is on, SVM margin units (default 0.0; 2.0 here: the
   # smallest margin at which the depth model alone reaches per-instance precision 0.99 on
