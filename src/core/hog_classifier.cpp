@@ -229,6 +229,15 @@ HogClassifier::HogClassifier(const HogParams& params) : params_(params) {
 
 namespace {
 
+// A window's body region in the image: from its top-left corner `tl` (full-image px), a
+// window `win` wide and body_height window px tall at `px` image px per window px, clipped.
+cv::Rect bodyRect(const cv::Point2f& tl, float px, const cv::Size& win, float body_height,
+                  const cv::Size& image) {
+  return cv::Rect(cv::Point(static_cast<int>(tl.x), static_cast<int>(tl.y)),
+                  cv::Size(static_cast<int>(win.width * px), static_cast<int>(body_height * px))) &
+         cv::Rect(cv::Point(0, 0), image);
+}
+
 double margin(const std::vector<float>& svm, const std::vector<float>& descriptor) {
   const size_t n = descriptor.size();
   double s = svm.size() > n ? svm[n] : 0.0;  // the bias, as detect() reads it
@@ -285,11 +294,8 @@ std::optional<HogHit> HogClassifier::classifyDepth(const cv::Mat& depth_m,
   hit.person = hit.score > params_.hit_threshold;
   hit.by_depth = true;
   const float px = 1.0f / g->k;
-  hit.rect = cv::Rect(cv::Point(static_cast<int>(g->origin.x),
-                                static_cast<int>(g->origin.y + params_.top_margin * px)),
-                      cv::Size(static_cast<int>(win.width * px),
-                               static_cast<int>(params_.body_height * px))) &
-             cv::Rect(0, 0, depth_m.cols, depth_m.rows);
+  hit.rect = bodyRect({g->origin.x, g->origin.y + params_.top_margin * px}, px, win,
+                      params_.body_height, depth_m.size());
   return hit;
 }
 
@@ -325,11 +331,8 @@ std::optional<HogHit> HogClassifier::classify(const cv::Mat& bgr, const PersonWi
         hit.score = score;
         hit.seated = by_seated;
         hit.own_model_only = own_only;
-        hit.rect = cv::Rect(cv::Point(static_cast<int>(origin.x),
-                                      static_cast<int>(origin.y + params_.top_margin * px)),
-                            cv::Size(static_cast<int>(win.width * px),
-                                     static_cast<int>(params_.body_height * px))) &
-                   cv::Rect(0, 0, bgr.cols, bgr.rows);
+        hit.rect = bodyRect({origin.x, origin.y + params_.top_margin * px}, px, win,
+                            params_.body_height, bgr.size());
         best = hit;
       }
       if (params_.stop_at_first_hit && best->score > params_.hit_threshold) break;
@@ -346,10 +349,7 @@ std::optional<HogHit> HogClassifier::classify(const cv::Mat& bgr, const PersonWi
                              origin.y + (locations[i].y + params_.top_margin) * px);
         HogHit hit;
         hit.score = weights[i];
-        hit.rect = cv::Rect(cv::Point(static_cast<int>(tl.x), static_cast<int>(tl.y)),
-                            cv::Size(static_cast<int>(win.width * px),
-                                     static_cast<int>(params_.body_height * px))) &
-                   cv::Rect(0, 0, bgr.cols, bgr.rows);
+        hit.rect = bodyRect(tl, px, win, params_.body_height, bgr.size());
         best = hit;
       }
     }

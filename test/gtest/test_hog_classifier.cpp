@@ -307,7 +307,7 @@ TEST(HogDepthCode, DisparityBetweenNearAndFar) {
 }
 
 // The shipped config with the depth model switched on: the shipped config leaves it off
-// (README, "Depth model"), but its threshold is the one the model would run with.
+// (README, "Real frames", the depth model), but its threshold is the one the model would run with.
 namespace {
 
 pdt::HogParams withDepthModel() {
